@@ -1,0 +1,55 @@
+"""The bundled scenarios: every YAML file under the scenarios folder, by id.
+
+A scenario's id is its path below the folder without ``.yaml`` (``demos/spacecraft_slew``);
+the folder is ``$ATTLAB_SCENARIOS`` or the ``scenarios/`` folder of this checkout.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+from sim_core.scenario import ScenarioError, read_document
+
+
+def scenarios_root() -> Path:
+    env = os.environ.get("ATTLAB_SCENARIOS")
+    return Path(env) if env else Path(__file__).resolve().parents[1] / "scenarios"
+
+
+@dataclass
+class Entry:
+    id: str
+    path: Path
+    name: str
+    description: str
+
+
+def entries() -> list[Entry]:
+    root = scenarios_root()
+    out = []
+    for p in sorted(root.rglob("*.yaml")):
+        sid = p.relative_to(root).with_suffix("").as_posix()
+        try:
+            doc = read_document(p)
+            name, desc = str(doc.get("name", sid)), " ".join(str(doc.get("description", "")).split())
+        except ScenarioError as e:
+            name, desc = sid, f"(unreadable: {e})"
+        out.append(Entry(sid, p, name, desc))
+    return out
+
+
+def resolve(ref: str) -> Path:
+    """A file path, a scenario id, or a scenario name."""
+    p = Path(ref)
+    if p.is_file():
+        return p
+    root = scenarios_root()
+    cand = root / (ref if ref.endswith(".yaml") else ref + ".yaml")
+    if cand.is_file():
+        return cand
+    for e in entries():
+        if e.name == ref:
+            return e.path
+    raise ScenarioError(f"{ref}: no such file or bundled scenario (see `attlab list`)")

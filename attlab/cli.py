@@ -1,0 +1,144 @@
+"""``attlab``: list, run and describe scenarios.
+
+::
+
+    attlab list
+    attlab run FILE|ID [--set dotted.path=value ...] [--members N] [--seed S] [--out DIR] [--json]
+    attlab schema
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Sequence
+
+from attlab import catalog
+
+
+def _cmd_list(args) -> int:
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table("id", "description", box=None, show_header=True)
+    for e in catalog.entries():
+        table.add_row(e.id, e.description[:100] + ("…" if len(e.description) > 100 else ""))
+    Console(width=160).print(table)
+    return 0
+
+
+class _LazyProgress:
+    """A rich progress bar that appears only once a run has taken more than a second."""
+
+    def __init__(self, label: str, enabled: bool):
+        self.label, self.enabled = label, enabled
+        self.t0 = time.perf_counter()
+        self.bar = None
+        self.task = None
+
+    def __call__(self, frac: float) -> None:
+        if not self.enabled:
+            return
+        if self.bar is None:
+            if time.perf_counter() - self.t0 < 1.0:
+                return
+            from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+            self.bar = Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
+                                TimeRemainingColumn(), transient=True)
+            self.bar.start()
+            self.task = self.bar.add_task(self.label, total=1.0)
+        self.bar.update(self.task, completed=frac)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+
+
+def _cmd_run(args) -> int:
+    from sim_core.scenario import ScenarioError, apply_overrides, parse_override, read_document
+    from sim_core.simulation import Simulation
+
+    from attlab.output import write_all
+
+    try:
+        path = catalog.resolve(args.file)
+        doc = read_document(path)
+        overrides = dict(parse_override(s) for s in args.set or [])
+        doc = apply_overrides(doc, overrides, str(path))
+        if args.members < 1:
+            raise ScenarioError(f"--members: expected a whole number >= 1, got {args.members}")
+        sim = Simulation.from_document(doc, members=args.members, seed=args.seed, source=str(path))
+    except ScenarioError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    prog = _LazyProgress(sim.scenario.name, enabled=sys.stderr.isatty() or not args.json)
+    try:
+        result = sim.run(progress=prog)
+    except ScenarioError as e:
+        prog.close()
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    prog.close()
+    summary = result.summary()
+    if args.out:
+        summary["files"] = write_all(result, Path(args.out))
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        _print_summary(summary)
+    return 0 if result.status == "done" else 3
+
+
+def _print_summary(s: dict) -> None:
+    from rich.console import Console
+
+    c = Console()
+    c.print(f"[bold]{s['scenario']}[/bold]  status: {s['status']}  members: {s['members']}  "
+            f"t = {s['t_final']:.3f} s  steps: {s['steps']}  wall: {s['wall_time']:.2f} s")
+    if s["members"] == 1:
+        for k, v in s["metrics"].items():
+            c.print(f"  {k}: {v}")
+        for k in ("q", "omega", "euler", "p"):
+            if k in s["final"]:
+                c.print(f"  final {k}: {s['final'][k]}")
+    else:
+        for k, st in (s["statistics"] or {}).items():
+            c.print(f"  {k}: mean {st['mean']}  std {st['std']}  p95 {st['p95']}")
+    if "files" in s:
+        c.print(f"  wrote {', '.join(s['files'].values())}")
+
+
+def _cmd_schema(args) -> int:
+    from sim_core.scenario import Scenario
+
+    print(json.dumps(Scenario.model_json_schema(), indent=2))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="attlab", description="Attitude Lab: attitude-control simulations")
+    sub = p.add_subparsers(dest="command", required=True)
+    sub.add_parser("list", help="bundled scenarios with one-line descriptions").set_defaults(func=_cmd_list)
+    r = sub.add_parser("run", help="run a scenario file or bundled scenario id")
+    r.add_argument("file")
+    r.add_argument("--set", action="append", metavar="PATH=VALUE", help="override a field by dotted path")
+    r.add_argument("--members", type=int, default=1, help="Monte Carlo members (uses the scenario's dispersions)")
+    r.add_argument("--seed", type=int, default=None)
+    r.add_argument("--out", default=None, help="write signals.csv, signals.npz and summary.json here")
+    r.add_argument("--json", action="store_true", help="print the summary as JSON")
+    r.set_defaults(func=_cmd_run)
+    sub.add_parser("schema", help="print the scenario JSON Schema").set_defaults(func=_cmd_schema)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

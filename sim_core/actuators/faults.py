@@ -1,0 +1,108 @@
+"""Actuator faults, each with an onset time and switchable at run time.
+
+On the delivered channel values ``τ`` (seed-002 eq. 23, seed-004 §2)::
+
+    loss_of_effectiveness:  τ_f = e τ                 (0 <= e <= 1 per channel)
+    bias:                   τ_f = τ + b
+    stuck:                  τ_f = τ_stuck             (held whatever the command)
+    outage:                 τ_f = 0                   (stuck at zero)
+
+A fault is active while ``enabled`` and ``onset <= t < end``. Several faults compose:
+effectiveness multiplies, biases add, and a stuck fault overrides both. The controller
+never sees any of it.
+"""
+
+from __future__ import annotations
+
+from typing import Literal, Optional, Sequence, Union
+
+import numpy as np
+from pydantic import BaseModel, Field
+
+from sim_core.types import FiniteFloat, NonNegFloat
+
+
+class FaultParams(BaseModel):
+    model_config = {"extra": "forbid"}
+
+    name: str = Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$", description="switch name: faults.<name>.enabled")
+    kind: Literal["loss_of_effectiveness", "stuck", "outage", "bias"]
+    channels: Optional[list[int]] = Field(default=None, description="affected channel indices (default all)")
+    agent: Optional[int] = Field(default=None, description="formation agent index (default all)")
+    value: Union[FiniteFloat, list[FiniteFloat]] = Field(
+        default=0.0, description="effectiveness e, stuck value or bias (scalar or one per listed channel)"
+    )
+    onset: NonNegFloat = 0.0
+    end: Optional[NonNegFloat] = None
+    enabled: bool = True
+
+
+class FaultSet:
+    def __init__(self, members: Sequence[Sequence[FaultParams]], channel_shape: tuple[int, ...]):
+        self.shape = channel_shape
+        base = members[0]
+        self.names = [f.name for f in base]
+        if len(set(self.names)) != len(self.names):
+            raise ValueError("faults: names must be unique")
+        B = len(members)
+        self.kind, self.mask, self.value, self.onset, self.end, self.enabled = [], [], [], [], [], []
+        n_ch = channel_shape[-1]
+        for k, f in enumerate(base):
+            mask = np.zeros(channel_shape, dtype=bool)
+            ch = list(range(n_ch)) if f.channels is None else f.channels
+            for c in ch:
+                if not 0 <= c < n_ch:
+                    raise ValueError(f"faults.{k}.channels: channel {c} not in [0, {n_ch - 1}]")
+            if f.agent is not None:
+                if len(channel_shape) < 2 or not 0 <= f.agent < channel_shape[0]:
+                    raise ValueError(f"faults.{k}.agent: no agent {f.agent} for this plant")
+                mask[f.agent, ch] = True
+            else:
+                mask[..., ch] = True
+            vals = np.zeros((B,) + channel_shape)
+            for b in range(B):
+                v = np.asarray(members[b][k].value, dtype=float)
+                if v.ndim == 1 and len(v) != len(ch):
+                    raise ValueError(f"faults.{k}.value: expected 1 or {len(ch)} values, got {len(v)}")
+                full = np.zeros(n_ch)
+                full[ch] = v
+                vals[b] = full
+            self.kind.append(f.kind)
+            self.mask.append(mask)
+            self.value.append(vals)
+            self.onset.append(f.onset)
+            self.end.append(np.inf if f.end is None else f.end)
+            self.enabled.append(f.enabled)
+
+    def index(self, name: str) -> int:
+        try:
+            return self.names.index(name)
+        except ValueError:
+            raise KeyError(f"no fault named {name!r}; known: {self.names}") from None
+
+    def set_enabled(self, name: str, on: bool) -> None:
+        self.enabled[self.index(name)] = bool(on)
+
+    def set_value(self, name: str, value) -> None:
+        k = self.index(name)
+        v = np.broadcast_to(np.asarray(value, dtype=float), (self.shape[-1],)) if np.ndim(value) <= 1 else value
+        self.value[k] = np.where(self.mask[k], v, 0.0) * np.ones_like(self.value[k])
+
+    def active(self, t: float) -> list[int]:
+        return [k for k in range(len(self.names)) if self.enabled[k] and self.onset[k] <= t < self.end[k]]
+
+    def apply(self, t: float, tau: np.ndarray) -> np.ndarray:
+        act = self.active(t)
+        if not act:
+            return tau
+        out = tau
+        for k in act:
+            m, v, kind = self.mask[k], self.value[k], self.kind[k]
+            if kind == "loss_of_effectiveness":
+                out = np.where(m, out * v, out)
+            elif kind == "bias":
+                out = out + np.where(m, v, 0.0)
+        for k in act:
+            if self.kind[k] in ("stuck", "outage"):
+                out = np.where(self.mask[k], 0.0 if self.kind[k] == "outage" else self.value[k], out)
+        return out

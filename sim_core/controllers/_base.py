@@ -1,0 +1,66 @@
+"""The controller contract.
+
+A controller maps the measurement dict (``q`` or ``euler``, ``omega`` as measured or as
+estimated by the active observer, and plant-specific signals) and the reference to a
+command of shape ``(B, *command_shape)``: a body torque for spacecraft and quadrotors, a
+per-agent torque for formations, a wrench for the relative-pose plant. Every numeric
+parameter is a gain: stacked per member in ``self.gains`` and changeable between steps
+(the live lab's sliders). Controllers with internal states declare ``state_shapes`` and
+their ``derivative``.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar, Sequence
+
+import numpy as np
+from pydantic import BaseModel
+
+Array = np.ndarray
+
+
+class Controller:
+    Params: ClassVar[type[BaseModel]]
+    kind: ClassVar[str]
+    #: plant kinds this law is written for
+    plants: ClassVar[frozenset[str]]
+    description: ClassVar[str] = ""
+
+    def __init__(self, params: Sequence[BaseModel], plant):
+        self.plant = plant
+        self.gains: dict[str, Array] = {}
+        for name, field in type(params[0]).model_fields.items():
+            if name == "kind":
+                continue
+            vals = [getattr(p, name) for p in params]
+            if isinstance(vals[0], bool) or not isinstance(vals[0], (int, float, list)):
+                setattr(self, name, vals[0])
+                continue
+            self.gains[name] = np.asarray(vals, dtype=float)
+
+    def set_gain(self, name: str, value) -> None:
+        if name not in self.gains:
+            raise KeyError(f"controller {self.kind!r} has no gain {name!r}; gains: {sorted(self.gains)}")
+        g = self.gains[name]
+        g[...] = np.broadcast_to(np.asarray(value, dtype=float), g.shape[1:])
+
+    def g(self, name: str, trailing: int = 1) -> Array:
+        """Gain ``name`` shaped to broadcast against ``(B, ..., trailing dims)``."""
+        v = self.gains[name]
+        return v.reshape(v.shape + (1,) * (trailing - (v.ndim - 1)))
+
+    @property
+    def command_shape(self) -> tuple[int, ...]:
+        return self.plant.input_shape[:-1] + (3,)
+
+    def state_shapes(self) -> dict[str, tuple[int, ...]]:
+        return {}
+
+    def initial_state(self, meas: dict[str, Array]) -> dict[str, Array]:
+        return {}
+
+    def command(self, t: float, meas: dict[str, Array], ref: dict[str, Array], states: dict[str, Array]) -> Array:
+        raise NotImplementedError
+
+    def derivative(self, t, meas, ref, states, applied) -> dict[str, Array]:
+        return {}

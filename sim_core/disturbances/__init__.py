@@ -1,0 +1,1 @@
+"""Disturbances: structured time functions declared in scenario files (no eval)."""

@@ -1,0 +1,2 @@
+"""Time integration of the whole closed loop (plant, actuator lags, observer and controller
+states in one state vector)."""

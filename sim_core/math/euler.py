@@ -1,0 +1,38 @@
+"""Euler angles of the 3-2-1 (yaw ψ, pitch θ, roll φ) sequence.
+
+``q = q_z(ψ) ⊗ q_y(θ) ⊗ q_x(φ)`` (body → inertial). Angles are returned and taken in the
+order ``[yaw, pitch, roll]`` as in Basilisk's ``euler321``. The quadrotor plant keeps its own
+``Θ = [φ, θ, ψ]`` state (seed-001 §4) and converts with :func:`quat_from_euler321`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+
+def euler321_from_quat(q: ArrayLike) -> NDArray[np.float64]:
+    """``[ψ, θ, φ]`` (rad) of a unit quaternion; θ in ``[-π/2, π/2]``."""
+    q = np.asarray(q, dtype=float)
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    pitch = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
+    roll = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    return np.stack([yaw, pitch, roll], -1)
+
+
+def quat_from_euler321(angles: ArrayLike) -> NDArray[np.float64]:
+    """Quaternion of ``[ψ, θ, φ]`` (rad)."""
+    a = 0.5 * np.asarray(angles, dtype=float)
+    cy, sy = np.cos(a[..., 0]), np.sin(a[..., 0])
+    cp, sp = np.cos(a[..., 1]), np.sin(a[..., 1])
+    cr, sr = np.cos(a[..., 2]), np.sin(a[..., 2])
+    return np.stack(
+        [
+            cy * cp * cr + sy * sp * sr,
+            cy * cp * sr - sy * sp * cr,
+            cy * sp * cr + sy * cp * sr,
+            sy * cp * cr - cy * sp * sr,
+        ],
+        -1,
+    )

@@ -1,0 +1,37 @@
+"""Elementwise nonlinear functions used by the finite-time and saturated laws.
+
+- ``sig(x, a) = |x|^a sign(x)`` (seed-000 §1, seed-001 §0, seed-002 Lemma 1), with sign(0) = 0.
+- ``saturate(x, limit)``: per-axis clip to ``[-limit, limit]`` (actuator saturation).
+- ``sat_linear(x, limit, slope)``: the clip of a linear function, ``clip(slope x, ±limit)``
+  (seed-003's ``Sat``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+
+def sign0(x: ArrayLike) -> NDArray[np.float64]:
+    """Sign with sign(0) = 0 (numpy's own ``sign`` already does this; named for clarity)."""
+    return np.sign(x)
+
+
+def sig(x: ArrayLike, a: ArrayLike) -> NDArray[np.float64]:
+    """``sig^a(x) = |x|^a sign(x)`` elementwise. ``a`` broadcasts against ``x``."""
+    x = np.asarray(x, dtype=float)
+    return np.abs(x) ** a * np.sign(x)
+
+
+def saturate(x: ArrayLike, limit: ArrayLike | None) -> NDArray[np.float64]:
+    """Per-axis saturation ``clip(x, -limit, limit)``; ``limit=None`` passes ``x`` through."""
+    x = np.asarray(x, dtype=float)
+    if limit is None:
+        return x
+    limit = np.asarray(limit, dtype=float)
+    return np.clip(x, -limit, limit)
+
+
+def sat_linear(x: ArrayLike, limit: ArrayLike, slope: ArrayLike = 1.0) -> NDArray[np.float64]:
+    """Linear function clipped at ``±limit``: ``clip(slope * x, -limit, limit)``."""
+    return saturate(np.asarray(slope, dtype=float) * np.asarray(x, dtype=float), limit)

@@ -1,0 +1,49 @@
+"""Modified Rodrigues parameters ``σ = qv / (1 + q0)`` with shadow-set switching.
+
+Kinematics (Schaub & Junkins): ``σ̇ = ¼ [(1 - σᵀσ) I + 2 S(σ) + 2 σ σᵀ] ω``.
+Shadow set: ``σˢ = -σ / σᵀσ``, used whenever ``|σ| > 1`` so that ``|σ| <= 1`` (rotation ≤ 180°).
+Used at the edges (Basilisk's ``mrpFeedback`` peer, the Ref. [23] stand-in of seed-000).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from sim_core.math.rotation import skew
+
+
+def mrp_from_quat(q: ArrayLike) -> NDArray[np.float64]:
+    """``σ = qv/(1+q0)`` on the ``q0 >= 0`` branch, so ``|σ| <= 1``."""
+    q = np.asarray(q, dtype=float)
+    q = np.where(q[..., :1] < 0, -q, q)
+    return q[..., 1:] / (1.0 + q[..., :1])
+
+
+def quat_from_mrp(s: ArrayLike) -> NDArray[np.float64]:
+    """``q = [(1 - σᵀσ), 2σ] / (1 + σᵀσ)``."""
+    s = np.asarray(s, dtype=float)
+    s2 = np.sum(s * s, -1, keepdims=True)
+    return np.concatenate([(1.0 - s2), 2.0 * s], -1) / (1.0 + s2)
+
+
+def mrp_shadow(s: ArrayLike) -> NDArray[np.float64]:
+    """Switch to the shadow set where ``|σ| > 1``."""
+    s = np.asarray(s, dtype=float)
+    s2 = np.sum(s * s, -1, keepdims=True)
+    return np.where(s2 > 1.0, -s / np.where(s2 == 0, 1.0, s2), s)
+
+
+def mrp_kinematics(s: ArrayLike, omega: ArrayLike) -> NDArray[np.float64]:
+    """``σ̇ = B(σ) ω / 4``."""
+    s = np.asarray(s, dtype=float)
+    omega = np.asarray(omega, dtype=float)
+    s2 = np.sum(s * s, -1, keepdims=True)
+    return 0.25 * ((1.0 - s2) * omega + 2.0 * np.cross(s, omega) + 2.0 * s * np.sum(s * omega, -1, keepdims=True))
+
+
+def mrp_B(s: ArrayLike) -> NDArray[np.float64]:
+    """The matrix ``B(σ) = (1 - σᵀσ) I + 2 S(σ) + 2 σ σᵀ`` (so that σ̇ = B ω / 4)."""
+    s = np.asarray(s, dtype=float)
+    s2 = np.sum(s * s, -1)[..., None, None]
+    return (1.0 - s2) * np.eye(3) + 2.0 * skew(s) + 2.0 * s[..., :, None] * s[..., None, :]

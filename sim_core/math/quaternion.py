@@ -1,0 +1,116 @@
+"""Scalar-first Hamilton quaternions ``q = [q0, qv]``, batched over leading axes.
+
+Product (seed-000 §1, seed-002 eq. 14)::
+
+    p ⊗ q = [p0 q0 - pv·qv,  p0 qv + q0 pv + pv × qv]
+
+Kinematics (seed-000 eq. 7): ``q̇ = ½ q ⊗ [0, ω] = ½ E(q) ω`` with ω the body rate in body
+axes, so ``q`` maps body vectors to inertial ones. The error of ``q`` relative to a
+reference ``q_r`` is ``q_e = q_r* ⊗ q`` (body relative to reference frame).
+Log/exp (seed-002 eq. 17): ``ln q = [0, (θ/2) n]`` for ``q = [cos θ/2, n sin θ/2]``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+_EPS = 1e-12
+
+
+def pure(v: ArrayLike) -> NDArray[np.float64]:
+    """The pure quaternion ``[0, v]``."""
+    v = np.asarray(v, dtype=float)
+    return np.concatenate([np.zeros(v.shape[:-1] + (1,)), v], -1)
+
+
+def quat_multiply(p: ArrayLike, q: ArrayLike) -> NDArray[np.float64]:
+    """Hamilton product ``p ⊗ q``; shapes broadcast, last axis 4."""
+    p = np.asarray(p, dtype=float)
+    q = np.asarray(q, dtype=float)
+    p0, p1, p2, p3 = p[..., 0], p[..., 1], p[..., 2], p[..., 3]
+    q0, q1, q2, q3 = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    return np.stack(
+        [
+            p0 * q0 - p1 * q1 - p2 * q2 - p3 * q3,
+            p0 * q1 + q0 * p1 + p2 * q3 - p3 * q2,
+            p0 * q2 + q0 * p2 + p3 * q1 - p1 * q3,
+            p0 * q3 + q0 * p3 + p1 * q2 - p2 * q1,
+        ],
+        -1,
+    )
+
+
+def quat_conjugate(q: ArrayLike) -> NDArray[np.float64]:
+    """``q* = [q0, -qv]`` (the inverse of a unit quaternion)."""
+    q = np.asarray(q, dtype=float)
+    return q * np.array([1.0, -1.0, -1.0, -1.0])
+
+
+def quat_normalize(q: ArrayLike) -> NDArray[np.float64]:
+    """``q / |q|``. A zero quaternion stays zero (callers validate against it upstream)."""
+    q = np.asarray(q, dtype=float)
+    n = np.linalg.norm(q, axis=-1, keepdims=True)
+    return q / np.where(n < _EPS, 1.0, n)
+
+
+def quat_canonical(q: ArrayLike) -> NDArray[np.float64]:
+    """The representative with ``q0 >= 0`` (same rotation)."""
+    q = np.asarray(q, dtype=float)
+    return np.where(q[..., :1] < 0, -q, q)
+
+
+def quat_rotate(q: ArrayLike, v: ArrayLike) -> NDArray[np.float64]:
+    """``vec(q ⊗ [0, v] ⊗ q*)``: body components → inertial components."""
+    q = np.asarray(q, dtype=float)
+    v = np.asarray(v, dtype=float)
+    q0 = q[..., :1]
+    qv = q[..., 1:]
+    t = 2.0 * np.cross(qv, v)
+    return v + q0 * t + np.cross(qv, t)
+
+
+def quat_error(q: ArrayLike, q_ref: ArrayLike) -> NDArray[np.float64]:
+    """Attitude error ``q_e = q_ref* ⊗ q``, canonical (``q_e0 >= 0``)."""
+    return quat_canonical(quat_multiply(quat_conjugate(q_ref), q))
+
+
+def quat_exp(v: ArrayLike) -> NDArray[np.float64]:
+    """``exp([0, v]) = [cos|v|, sin|v| v/|v|]`` (so ``quat_exp(θ n / 2)`` is a rotation by θ)."""
+    v = np.asarray(v, dtype=float)
+    a = np.linalg.norm(v, axis=-1, keepdims=True)
+    sinc = np.where(a < 1e-8, 1.0 - a**2 / 6.0, np.sin(a) / np.where(a < 1e-8, 1.0, a))
+    return np.concatenate([np.cos(a), sinc * v], -1)
+
+
+def quat_log(q: ArrayLike) -> NDArray[np.float64]:
+    """Vector part of ``ln q = [0, arccos(q0)/sqrt(1-q0²) qv]`` (seed-002 eq. 17), i.e. ``θ n / 2``
+    with θ in ``[0, 2π]``; the identity maps to zero."""
+    q = np.asarray(q, dtype=float)
+    q0 = np.clip(q[..., :1], -1.0, 1.0)
+    qv = q[..., 1:]
+    s = np.linalg.norm(qv, axis=-1, keepdims=True)
+    ang = np.arctan2(s, q0)
+    factor = np.where(s < 1e-8, 1.0 / np.where(np.abs(q0) < _EPS, 1.0, q0), ang / np.where(s < 1e-8, 1.0, s))
+    return factor * qv
+
+
+def quat_from_rotvec(phi: ArrayLike) -> NDArray[np.float64]:
+    """Quaternion of the rotation vector ``φ = θ n`` (angle θ about axis n)."""
+    return quat_exp(0.5 * np.asarray(phi, dtype=float))
+
+
+def quat_to_rotvec(q: ArrayLike) -> NDArray[np.float64]:
+    """Rotation vector ``θ n`` with θ in ``[0, π]`` (shortest rotation)."""
+    return 2.0 * quat_log(quat_canonical(q))
+
+
+def quat_angle(q: ArrayLike) -> NDArray[np.float64]:
+    """Rotation angle in ``[0, π]`` of ``q``: ``2 atan2(|qv|, |q0|)``."""
+    q = np.asarray(q, dtype=float)
+    return 2.0 * np.arctan2(np.linalg.norm(q[..., 1:], axis=-1), np.abs(q[..., 0]))
+
+
+def quat_kinematics(q: ArrayLike, omega: ArrayLike) -> NDArray[np.float64]:
+    """``q̇ = ½ q ⊗ [0, ω]`` (seed-000 eq. 7)."""
+    return 0.5 * quat_multiply(q, pure(omega))

@@ -1,0 +1,109 @@
+"""Batched performance metrics over recorded signals ``x`` of shape ``(B, T, ...)`` at times
+``t`` (``(T,)``). Each reduces the signal to a scalar series ``y(t)`` first: its Euclidean
+norm over the components, or one component.
+
+- settling time: the first recorded time after the last sample with ``y > threshold``
+  (``t[0]`` if it never exceeds, ``inf`` if it still exceeds at the end)
+- steady-state error: mean of ``y`` over the final ``window`` seconds (default: last 10 %)
+- overshoot: ``max(0, max_t(-sgn(x_c(0)) x_c(t))) / |x_c(0)|`` per component, worst component
+- energy ``∫ ‖u‖² dt`` and effort ``∫ ‖u‖ dt`` (trapezoidal rule)
+- RMSE ``sqrt(mean y²)``, final value, maximum
+- Euler-angle path length: ``Σ ‖Θ_{k+1} - Θ_k‖`` of the unwrapped 3-2-1 angles of a quaternion
+  signal (seed-000 Fig. 13)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sim_core.math import euler321_from_quat
+
+
+def _trapz(y: np.ndarray, t: np.ndarray) -> np.ndarray:
+    if len(t) < 2:
+        return np.zeros(y.shape[0])
+    dt = np.diff(t)
+    return np.sum(0.5 * (y[:, 1:] + y[:, :-1]) * dt, axis=1)
+
+
+def scalar_series(x: np.ndarray, component: int | None = None, agent: int | None = None) -> np.ndarray:
+    """``(B, T)`` norm (or one component) of a ``(B, T, ...)`` signal."""
+    if agent is not None:
+        x = x[:, :, agent]
+    if component is not None:
+        return x[..., component] if x.ndim >= 3 else x
+    if x.ndim == 2:
+        return np.abs(x)
+    return np.sqrt(np.sum(x.reshape(x.shape[0], x.shape[1], -1) ** 2, axis=-1))
+
+
+def settling_time(y: np.ndarray, t: np.ndarray, threshold: float) -> np.ndarray:
+    above = y > threshold
+    T = len(t)
+    idx_rev = np.argmax(above[:, ::-1], axis=1)
+    any_above = above.any(axis=1)
+    last = T - 1 - idx_rev
+    out = np.where(last + 1 < T, t[np.minimum(last + 1, T - 1)], np.inf)
+    return np.where(any_above, out, t[0])
+
+
+def steady_state_error(y: np.ndarray, t: np.ndarray, window: float | None) -> np.ndarray:
+    w = window if window is not None else 0.1 * (t[-1] - t[0])
+    sel = t >= t[-1] - w - 1e-12
+    return y[:, sel].mean(axis=1)
+
+
+def overshoot(x: np.ndarray) -> np.ndarray:
+    x = x.reshape(x.shape[0], x.shape[1], -1)
+    x0 = x[:, :1, :]
+    s = np.sign(x0)
+    over = np.max(-s * x, axis=1)  # (B, C)
+    mag = np.abs(x0[:, 0, :])
+    ratio = np.where(mag > 1e-12, np.maximum(over, 0.0) / np.where(mag > 1e-12, mag, 1.0), 0.0)
+    return ratio.max(axis=1)
+
+
+def energy(y: np.ndarray, t: np.ndarray) -> np.ndarray:
+    return _trapz(y**2, t)
+
+
+def effort(y: np.ndarray, t: np.ndarray) -> np.ndarray:
+    return _trapz(y, t)
+
+
+def rmse(y: np.ndarray) -> np.ndarray:
+    return np.sqrt(np.mean(y**2, axis=1))
+
+
+def euler_path_length(q: np.ndarray) -> np.ndarray:
+    e = np.unwrap(euler321_from_quat(q), axis=1)
+    return np.sum(np.linalg.norm(np.diff(e, axis=1), axis=-1), axis=1)
+
+
+def evaluate(metric, t: np.ndarray, signals: dict[str, np.ndarray]) -> np.ndarray:
+    """Evaluate one :class:`~sim_core.scenario.Metric` for every member: ``(B,)``."""
+    if metric.signal not in signals:
+        raise KeyError(f"metric {metric.name!r}: signal {metric.signal!r} is not recorded; recorded: {sorted(signals)}")
+    x = signals[metric.signal]
+    if metric.kind == "euler_path_length":
+        return euler_path_length(x if metric.agent is None else x[:, :, metric.agent])
+    if metric.kind == "overshoot":
+        xx = x if metric.agent is None else x[:, :, metric.agent]
+        return overshoot(xx[..., metric.component] if metric.component is not None else xx)
+    y = scalar_series(x, metric.component, metric.agent)
+    k = metric.kind
+    if k == "settling_time":
+        return settling_time(y, t, metric.threshold)
+    if k == "steady_state_error":
+        return steady_state_error(y, t, metric.window)
+    if k == "energy":
+        return energy(y, t)
+    if k == "effort":
+        return effort(y, t)
+    if k == "rmse":
+        return rmse(y)
+    if k == "final":
+        return y[:, -1]
+    if k == "max":
+        return y.max(axis=1)
+    raise ValueError(f"unknown metric kind {k!r}")

@@ -1,0 +1,56 @@
+"""The plant contract.
+
+A plant owns named state blocks with per-member shapes (``state_shapes``), produces their
+initial values, their time derivatives given the actuator input ``u`` (shape
+``(B, *input_shape)``) and the disturbance ``d`` (``(B, *disturbance_shape)``), and the true
+signals that sensors measure (``truth``). States are dicts of arrays with a leading member
+axis; no method loops over members.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar, Sequence
+
+import numpy as np
+from pydantic import BaseModel
+
+Array = np.ndarray
+State = dict[str, Array]
+
+
+class Plant:
+    Params: ClassVar[type[BaseModel]]
+    kind: ClassVar[str]
+    #: the attitude representation controllers of this plant read ("q" for quaternions)
+    family: ClassVar[str]
+
+    input_shape: tuple[int, ...]
+    disturbance_shape: tuple[int, ...] = (3,)
+
+    def __init__(self, params: Sequence[BaseModel]):
+        self.members = len(params)
+
+    def state_shapes(self) -> dict[str, tuple[int, ...]]:
+        raise NotImplementedError
+
+    def initial_state(self) -> State:
+        raise NotImplementedError
+
+    def derivative(self, t: float, s: State, u: Array, d: Array) -> State:
+        raise NotImplementedError
+
+    def normalize(self, s: State) -> State:
+        """Project the state back onto its manifold after a step (unit quaternions)."""
+        return s
+
+    def truth(self, s: State) -> dict[str, Array]:
+        """True signals available to sensors and recorders."""
+        return dict(s)
+
+    def control_signals(self, u: Array) -> dict[str, Array]:
+        """Recorded names of the actuator input (e.g. body torque)."""
+        return {"torque": u}
+
+    def default_allocation(self) -> Array | None:
+        """Matrix from a controller's command to the actuator channels (None = identity)."""
+        return None

@@ -1,0 +1,158 @@
+"""Rigid spacecraft with an optional reaction-wheel cluster.
+
+Equations (seed-000 eqs. 6-8 with §2.6's momentum-consistent signs)::
+
+    q̇ = ½ q ⊗ [0, ω]
+    J ω̇ = -ω × (J ω + G J_w Ω) + G (τ + d_f(Ω)) + d
+    J_w Ω̇ = -τ - d_f(Ω)
+
+``G`` (3×m) holds the wheel spin axes as columns, ``J_w`` the wheel axial inertias, ``Ω``
+the wheel spin rates (``J_w Ω`` is each wheel's axial momentum), ``τ`` the motor torques
+delivered to the body along the axes (the actuator channels) and ``d_f`` the friction torque
+of :mod:`sim_core.actuators.wheel_friction`, which brakes the wheel and returns to the body.
+Without disturbance the total momentum ``R(q)(J ω + G J_w Ω)`` is conserved exactly.
+Friction is a function of ``Ω`` as in the paper (the wheel's speed relative to the body
+differs from it by ``gᵀω``, a few 1e-3 rad/s against hundreds).
+
+Without wheels the input is the body torque (3 channels, e.g. external torque or thrusters).
+"""
+
+from __future__ import annotations
+
+from typing import Literal, Optional, Sequence
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from sim_core.actuators.wheel_friction import WheelFriction, WheelFrictionParams
+from sim_core.math import dcm_from_quat, quat_kinematics, quat_normalize
+from sim_core.plants._base import Plant, State
+from sim_core.registry import ComponentParams, register
+from sim_core.stacking import common, stack
+from sim_core.types import FiniteFloat, Inertia, PosFloat, Quaternion, Vector3
+
+
+class ReactionWheelsParams(ComponentParams):
+    kind: Literal["reaction_wheels"] = "reaction_wheels"
+    axes: list[Vector3] = Field(
+        default=[[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]],
+        description="spin axis of each wheel in body axes (unit vectors, one per wheel)",
+    )
+    inertia: list[PosFloat] = Field(default=[0.0063] * 3, description="axial inertia of each wheel, kg·m²")
+    initial_speed: list[FiniteFloat] | None = Field(default=None, description="Ω(0) per wheel, rad/s (default 0)")
+    friction: Optional[WheelFrictionParams] = None
+
+    @model_validator(mode="after")
+    def _shapes(self):
+        m = len(self.axes)
+        if m == 0:
+            raise ValueError("axes: at least one wheel is needed")
+        for i, a in enumerate(self.axes):
+            if abs(np.linalg.norm(a) - 1.0) > 1e-6:
+                raise ValueError(f"axes.{i}: expected a unit vector, norm is {np.linalg.norm(a):.6g}")
+        if len(self.inertia) != m:
+            raise ValueError(f"inertia: expected {m} values (one per wheel), got {len(self.inertia)}")
+        if self.initial_speed is not None and len(self.initial_speed) != m:
+            raise ValueError(f"initial_speed: expected {m} values, got {len(self.initial_speed)}")
+        return self
+
+
+class RigidInitial(ComponentParams):
+    kind: Literal["initial"] = "initial"
+    q: Quaternion = Field(default=[1.0, 0, 0, 0], description="attitude, scalar-first [w,x,y,z], body→inertial")
+    omega: Vector3 = Field(default=[0.0, 0, 0], description="body rate, rad/s")
+
+
+class RigidSpacecraftParams(ComponentParams):
+    kind: Literal["rigid_spacecraft"] = "rigid_spacecraft"
+    inertia: Inertia = Field(description="3x3 inertia about the centre of mass, kg·m² (or a diagonal)")
+    wheels: Optional[ReactionWheelsParams] = None
+    initial: RigidInitial = RigidInitial()
+
+
+@register("plant")
+class RigidSpacecraft(Plant):
+    Params = RigidSpacecraftParams
+    family = "q"
+
+    def __init__(self, params: Sequence[RigidSpacecraftParams]):
+        super().__init__(params)
+        self.J = stack(params, "inertia")
+        self.J_inv = np.linalg.inv(self.J)
+        self.q0 = np.asarray([p.initial.q for p in params])
+        self.w0 = np.asarray([p.initial.omega for p in params])
+        has_wheels = {p.wheels is not None for p in params}
+        if len(has_wheels) > 1:
+            raise ValueError("wheels: present for some members only")
+        self.wheels = params[0].wheels is not None
+        if self.wheels:
+            wp = [p.wheels for p in params]
+            m = len(common(wp, "axes"))
+            self.G = np.asarray(common(wp, "axes")).T  # (3, m)
+            self.Jw = stack(wp, "inertia")  # (B, m)
+            self.Omega0 = np.asarray([w.initial_speed or [0.0] * m for w in wp])
+            fr = [w.friction for w in wp]
+            self.friction = WheelFriction(fr) if fr[0] is not None else None
+            self.input_shape = (m,)
+        else:
+            self.input_shape = (3,)
+
+    def state_shapes(self):
+        shapes = {"q": (4,), "omega": (3,)}
+        if self.wheels:
+            shapes["wheel_speed"] = self.input_shape
+        return shapes
+
+    def initial_state(self) -> State:
+        s = {"q": self.q0.copy(), "omega": self.w0.copy()}
+        if self.wheels:
+            s["wheel_speed"] = self.Omega0.copy()
+        return s
+
+    def _matvec(self, M, v):
+        return np.einsum("bij,bj->bi", M, v)
+
+    def derivative(self, t, s, u, d):
+        q, w = s["q"], s["omega"]
+        H = self._matvec(self.J, w)
+        torque = d
+        out = {"q": quat_kinematics(q, w)}
+        if self.wheels:
+            Om = s["wheel_speed"]
+            df = self.friction.torque(Om) if self.friction is not None else 0.0
+            H = H + (self.Jw * Om) @ self.G.T
+            torque = torque + (u + df) @ self.G.T
+            out["wheel_speed"] = -(u + df) / self.Jw
+        else:
+            torque = torque + u
+        out["omega"] = self._matvec(self.J_inv, torque - np.cross(w, H))
+        return out
+
+    def normalize(self, s):
+        s["q"] = quat_normalize(s["q"])
+        return s
+
+    def angular_momentum(self, s: State) -> np.ndarray:
+        """Total angular momentum in inertial axes, ``R(q)(J ω + G J_w Ω)``."""
+        H = self._matvec(self.J, s["omega"])
+        if self.wheels:
+            H = H + (self.Jw * s["wheel_speed"]) @ self.G.T
+        return self._matvec(dcm_from_quat(s["q"]), H)
+
+    def kinetic_energy(self, s: State) -> np.ndarray:
+        w = s["omega"]
+        T = 0.5 * np.sum(w * self._matvec(self.J, w), -1)
+        if self.wheels:
+            T = T + 0.5 * np.sum(self.Jw * s["wheel_speed"] ** 2, -1)
+        return T
+
+    def truth(self, s):
+        return dict(s)
+
+    def control_signals(self, u):
+        if self.wheels:
+            return {"wheel_torque": u, "torque": u @ self.G.T}
+        return {"torque": u}
+
+    def default_allocation(self):
+        return np.linalg.pinv(self.G) if self.wheels else None

@@ -1,0 +1,341 @@
+"""The scenario document: the single source of truth for what a run is.
+
+A scenario names the plant, actuators, faults with onset times, sensors and noise,
+disturbances, observer, controller (and the alternatives a user may switch to), reference,
+integrator, recorded signals, metrics, Monte Carlo dispersions, seed, timed events and the
+paper claims it carries. It is validated by :class:`Scenario`; ``attlab schema`` prints the
+JSON Schema. Files are YAML read with ``yaml.safe_load`` only.
+
+Overrides and dispersions address fields by dotted path (``plant.initial.omega``,
+``controller.kp``, ``faults.0.value``) on the document before validation, so that every
+member of a batch is itself a valid scenario.
+"""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Any, Literal, Optional, Union
+
+import numpy as np
+import yaml
+from pydantic import BaseModel, Field, ValidationError, model_validator
+
+import sim_core.controllers  # noqa: F401  (registers the laws)
+import sim_core.observers  # noqa: F401
+import sim_core.plants  # noqa: F401
+from sim_core.actuators.chain import ActuatorParams
+from sim_core.actuators.faults import FaultParams
+from sim_core.disturbances.time_functions import DisturbanceParams
+from sim_core.registry import component, components, params_union
+from sim_core.sensors.attitude_noise import AttitudeNoiseParams
+from sim_core.sensors.rate_gyro import RateGyroParams
+from sim_core.types import FiniteFloat, NonNegFloat, PosFloat, Quaternion, Vector3
+
+PlantParams = params_union("plant")
+ControllerParams = params_union("controller")
+_obs = components("observer")
+ObserverParams = params_union("observer") if _obs else type(None)
+
+MAX_STEPS = 50_000_000
+
+
+class _Model(BaseModel):
+    model_config = {"extra": "forbid"}
+
+
+class Sensors(_Model):
+    attitude_noise: Optional[AttitudeNoiseParams] = None
+    rate_gyro: Optional[RateGyroParams] = None
+
+
+class Reference(_Model):
+    """Fixed reference (regulation): attitude, rate, and for the pose plant a position."""
+
+    quaternion: Optional[Quaternion] = Field(default=None, description="q_r [w,x,y,z]")
+    euler321_deg: Optional[Vector3] = Field(default=None, description="[yaw, pitch, roll] in degrees, instead of quaternion")
+    omega: Vector3 = Field(default=[0.0, 0, 0], description="ω_r, rad/s")
+    position: Vector3 = Field(default=[0.0, 0, 0], description="p_r (relative-pose plant), m")
+
+    @model_validator(mode="after")
+    def _one(self):
+        if self.quaternion is not None and self.euler321_deg is not None:
+            raise ValueError("give quaternion or euler321_deg, not both")
+        return self
+
+
+class Integrator(_Model):
+    method: Literal["rk4", "solve_ivp"] = Field(default="rk4", description="fixed-step RK4, or scipy's RK45 as a reference")
+    step: PosFloat = Field(description="integration step h, s")
+    duration: PosFloat = Field(description="simulated time, s")
+    control_period: Optional[PosFloat] = Field(
+        default=None,
+        description="controller sample period with zero-order hold (multiple of step); null = continuous-time",
+    )
+    record_every: int = Field(default=1, ge=1, description="record every n-th step")
+    rtol: PosFloat = 1e-10
+    atol: PosFloat = 1e-12
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        n = self.duration / self.step
+        if abs(n - round(n)) > 1e-6 * max(1.0, n):
+            raise ValueError(f"duration ({self.duration}) must be a whole number of steps ({self.step})")
+        if round(n) > MAX_STEPS:
+            raise ValueError(f"duration/step = {round(n)} steps; at most {MAX_STEPS}")
+        if self.control_period is not None:
+            k = self.control_period / self.step
+            if k < 1 - 1e-9 or abs(k - round(k)) > 1e-6:
+                raise ValueError("control_period must be a whole multiple of step")
+        return self
+
+    @property
+    def n_steps(self) -> int:
+        return int(round(self.duration / self.step))
+
+
+class Metric(_Model):
+    name: str
+    kind: Literal[
+        "settling_time", "steady_state_error", "overshoot", "energy", "effort", "rmse", "final", "max",
+        "euler_path_length",
+    ]
+    signal: str = Field(description="recorded signal name (its norm over components is used)")
+    component: Optional[int] = Field(default=None, description="use one component instead of the norm")
+    threshold: Optional[NonNegFloat] = Field(default=None, description="settling threshold")
+    window: Optional[PosFloat] = Field(default=None, description="final window for steady-state error, s")
+    agent: Optional[int] = None
+
+    @model_validator(mode="after")
+    def _needs(self):
+        if self.kind == "settling_time" and self.threshold is None:
+            raise ValueError("settling_time needs threshold")
+        return self
+
+
+class Dispersion(_Model):
+    path: str = Field(description="dotted path of a number or list in this document, e.g. plant.initial.omega")
+    distribution: Literal["normal", "uniform", "rotation"]
+    std: NonNegFloat = Field(default=0.0, description="normal: standard deviation; rotation: angle std in degrees")
+    low: FiniteFloat = 0.0
+    high: FiniteFloat = 0.0
+
+
+class Claim(_Model):
+    id: str
+    quote: str = Field(description="the paper's words")
+    figure: Optional[str] = None
+    metric: str = Field(description="name of a metric of this scenario, or 'a - b' / 'a / b' of two metrics")
+    member: int = 0
+    paper: Optional[FiniteFloat] = Field(default=None, description="the paper's value")
+    relation: Literal["approx", "less_than", "greater_than"] = "approx"
+    tolerance: NonNegFloat = Field(default=0.0, description="absolute tolerance for approx; margin for less/greater")
+    status: Literal["reproduces", "known-mismatch"]
+    reason: Optional[str] = None
+
+
+class Event(_Model):
+    t: NonNegFloat
+    path: str
+    value: Any
+
+
+class Scenario(_Model):
+    name: str = Field(pattern=r"^[A-Za-z0-9_.\-]+$")
+    description: str = ""
+    plant: PlantParams
+    controller: ControllerParams
+    controller_options: dict[str, ControllerParams] = Field(
+        default={}, description="alternative laws the live lab can switch to by name"
+    )
+    observer: Optional[ObserverParams] = Field(default=None, description="rate/disturbance observer; null = measured rates")
+    actuators: ActuatorParams = ActuatorParams()
+    faults: list[FaultParams] = []
+    sensors: Sensors = Sensors()
+    disturbance: DisturbanceParams = DisturbanceParams()
+    reference: Reference = Reference()
+    integrator: Integrator
+    record: Optional[list[str]] = Field(default=None, description="signals to record (default: all)")
+    metrics: list[Metric] = []
+    dispersions: list[Dispersion] = []
+    events: list[Event] = Field(default=[], description="timed switch changes applied during the run")
+    seed: int = Field(default=0, ge=0, lt=2**63)
+    divergence_limit: PosFloat = Field(default=1e8, description="any state beyond this magnitude is divergence")
+    claims: list[Claim] = []
+
+    @model_validator(mode="after")
+    def _compatible(self):
+        pk = self.plant.kind
+        for where, c in [("controller", self.controller)] + [
+            (f"controller_options.{k}", v) for k, v in self.controller_options.items()
+        ]:
+            cls = component("controller", c.kind)
+            if pk not in cls.plants:
+                raise ValueError(f"{where}: {c.kind!r} is for plants {sorted(cls.plants)}, not {pk!r}")
+        if self.observer is not None:
+            cls = component("observer", self.observer.kind)
+            if pk not in cls.plants:
+                raise ValueError(f"observer: {self.observer.kind!r} is for plants {sorted(cls.plants)}, not {pk!r}")
+        names = [m.name for m in self.metrics]
+        if len(set(names)) != len(names):
+            raise ValueError("metrics: names must be unique")
+        return self
+
+
+class ScenarioError(ValueError):
+    """A scenario that cannot be used; the message names the file, field path and problem."""
+
+
+def format_validation_error(err: ValidationError, source: str = "scenario") -> str:
+    lines = [f"{source}: invalid scenario"]
+    for e in err.errors():
+        loc = ".".join(str(x) for x in e["loc"]) or "(document)"
+        msg = e["msg"]
+        lines.append(f"  {loc}: {msg}")
+    return "\n".join(lines)
+
+
+def field_errors(err: ValidationError) -> list[dict[str, str]]:
+    """``[{path, message}]`` for APIs."""
+    return [{"path": ".".join(str(x) for x in e["loc"]), "message": e["msg"]} for e in err.errors()]
+
+
+MAX_FILE_BYTES = 2_000_000
+
+
+def read_document(path: str | Path) -> dict:
+    """Read a YAML scenario file (safe loader only) into a plain dict."""
+    p = Path(path)
+    try:
+        size = p.stat().st_size
+    except OSError as e:
+        raise ScenarioError(f"{path}: cannot read ({e.strerror})") from None
+    if size > MAX_FILE_BYTES:
+        raise ScenarioError(f"{path}: file is {size} bytes; at most {MAX_FILE_BYTES}")
+    try:
+        doc = yaml.safe_load(p.read_text())
+    except yaml.YAMLError as e:
+        raise ScenarioError(f"{path}: not valid YAML: {e}") from None
+    if not isinstance(doc, dict):
+        raise ScenarioError(f"{path}: expected a mapping at the top level, got {type(doc).__name__}")
+    return doc
+
+
+def validate(doc: dict, source: str = "scenario") -> Scenario:
+    try:
+        return Scenario.model_validate(doc)
+    except ValidationError as e:
+        raise ScenarioError(format_validation_error(e, source)) from None
+
+
+def load_scenario(path: str | Path, overrides: dict[str, Any] | None = None) -> Scenario:
+    doc = read_document(path)
+    if overrides:
+        doc = apply_overrides(doc, overrides, source=str(path))
+    return validate(doc, str(path))
+
+
+# ----------------------------------------------------------------------------- dotted paths
+
+
+def _walk(doc: Any, parts: list[str], create: bool, full: str):
+    cur = doc
+    for i, part in enumerate(parts[:-1]):
+        cur = _child(cur, part, create, ".".join(parts[: i + 1]), full)
+    return cur
+
+
+def _child(cur, part, create, at, full):
+    if isinstance(cur, list):
+        try:
+            return cur[int(part)]
+        except (ValueError, IndexError):
+            raise ScenarioError(f"override {full}: {at}: no list item {part!r}") from None
+    if isinstance(cur, dict):
+        if part not in cur:
+            if not create:
+                raise ScenarioError(f"override {full}: {at}: no such field")
+            cur[part] = {}
+        return cur[part]
+    raise ScenarioError(f"override {full}: {at}: cannot descend into a {type(cur).__name__}")
+
+
+def get_path(doc: Any, path: str) -> Any:
+    parts = path.split(".")
+    parent = _walk(doc, parts, False, path)
+    return _child(parent, parts[-1], False, path, path)
+
+
+def set_path(doc: Any, path: str, value: Any) -> None:
+    parts = path.split(".")
+    if not all(parts):
+        raise ScenarioError(f"override {path!r}: empty path segment")
+    parent = _walk(doc, parts, True, path)
+    last = parts[-1]
+    if isinstance(parent, list):
+        try:
+            parent[int(last)] = value
+        except (ValueError, IndexError):
+            raise ScenarioError(f"override {path}: no list item {last!r}") from None
+    elif isinstance(parent, dict):
+        parent[last] = value
+    else:
+        raise ScenarioError(f"override {path}: cannot set a field of a {type(parent).__name__}")
+
+
+def apply_overrides(doc: dict, overrides: dict[str, Any], source: str = "scenario") -> dict:
+    doc = copy.deepcopy(doc)
+    for path, value in overrides.items():
+        set_path(doc, path, value)
+    return doc
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """``dotted.path=value`` with the value read as YAML (numbers, lists, booleans, strings)."""
+    if "=" not in text:
+        raise ScenarioError(f"--set {text!r}: expected dotted.path=value")
+    path, raw = text.split("=", 1)
+    try:
+        value = yaml.safe_load(raw)
+    except yaml.YAMLError:
+        raise ScenarioError(f"--set {text!r}: value is not valid YAML") from None
+    return path.strip(), value
+
+
+# ----------------------------------------------------------------------------- Monte Carlo
+
+
+def member_documents(doc: dict, members: int, seed: int, offset: int = 0) -> list[dict]:
+    """Documents of members ``offset .. offset+members-1`` with the dispersions drawn from
+    each member's own generator (so member i is the same alone or in a batch)."""
+    from sim_core.math import quat_exp, quat_multiply, quat_normalize
+    from sim_core.sensors.random_streams import member_generator
+
+    disp = doc.get("dispersions") or []
+    if not disp:
+        return [doc] * members
+    out = []
+    for i in range(offset, offset + members):
+        rng = member_generator(seed, i)
+        m = copy.deepcopy(doc)
+        for k, d in enumerate(disp):
+            try:
+                d = Dispersion.model_validate(d)
+            except ValidationError as e:
+                raise ScenarioError(format_validation_error(e, f"dispersions.{k}")) from None
+            base = get_path(m, d.path)
+            arr = np.asarray(base, dtype=float)
+            if d.distribution == "normal":
+                new = arr + d.std * rng.standard_normal(arr.shape)
+            elif d.distribution == "uniform":
+                new = arr + rng.uniform(d.low, d.high, arr.shape)
+            else:
+                if arr.shape != (4,):
+                    raise ScenarioError(f"dispersions.{k}: rotation needs a quaternion at {d.path}")
+                axis = rng.standard_normal(3)
+                axis /= np.linalg.norm(axis)
+                ang = np.deg2rad(d.std) * rng.standard_normal()
+                new = quat_normalize(quat_multiply(arr, quat_exp(0.5 * ang * axis)))
+            set_path(m, d.path, new.tolist() if new.ndim else float(new))
+        out.append(m)
+    return out

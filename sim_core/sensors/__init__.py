@@ -1,0 +1,1 @@
+"""Sensors: attitude measurement noise and rate gyros, with per-member reproducible draws."""

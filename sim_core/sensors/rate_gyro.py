@@ -1,0 +1,39 @@
+"""Rate gyro: ``ω_meas = ω + b + n``, with constant bias ``b`` (rad/s) and white noise
+``n ~ N(0, σ²)`` per axis, redrawn every ``period`` seconds (each step when null) and held."""
+
+from __future__ import annotations
+
+from typing import Optional
+
+import numpy as np
+from pydantic import BaseModel, Field
+
+from sim_core.sensors.random_streams import normal
+from sim_core.types import NonNegFloat, PosFloat, Vector3
+
+STREAM = 12
+
+
+class RateGyroParams(BaseModel):
+    model_config = {"extra": "forbid"}
+    noise_std: NonNegFloat = Field(default=0.0, description="σ per axis, rad/s")
+    bias: Vector3 = Field(default=[0.0, 0, 0], description="constant bias, rad/s")
+    period: Optional[PosFloat] = None
+    enabled: bool = True
+
+
+class RateGyro:
+    def __init__(self, params: RateGyroParams):
+        self.std = params.noise_std
+        self.bias = np.asarray(params.bias, dtype=float)
+        self.period = params.period
+        self.enabled = params.enabled
+
+    def sample(self, seed: int, members: np.ndarray, counter: int, w_shape: tuple[int, ...]) -> np.ndarray:
+        n = int(np.prod(w_shape[1:], dtype=int))
+        return normal(seed, members, STREAM, counter, n).reshape((len(members),) + tuple(w_shape[1:]))
+
+    def apply(self, w: np.ndarray, z: np.ndarray) -> np.ndarray:
+        if not self.enabled:
+            return w
+        return w + self.bias + self.std * z

@@ -1,0 +1,503 @@
+"""The Simulation: a scenario's components wired into one batched closed loop.
+
+Per derivative evaluation at time t (continuous-time mode)::
+
+    truth  = plant.truth(x_plant)
+    meas   = sensors(truth)                 noise drawn per sample period and held
+    meas  ← observer.estimate(x_obs, meas)  when an observer is active (ω̂ replaces ω)
+    u_cmd  = controller(t, meas, ref)       (held over control_period in sampled mode)
+    τ      = faults(lag(sat(A u_cmd)))      actuator chain
+    ẋ      = [plant(t, x, D τ, d(t)), lag, observer(meas, D τ), controller states]
+
+integrated by fixed-step RK4 (or scipy's RK45 per step as a reference). Switches — the
+active controller, gains, each fault, noise, disturbance, the observer, graph links — can
+change between steps; each change is recorded as an event ``(t, path, value)``, so that
+scenario + seed + events reproduce a run exactly. A member whose state becomes non-finite
+or exceeds ``divergence_limit`` is frozen and reported ``diverged`` with the state block and
+time.
+"""
+
+from __future__ import annotations
+
+import time as _time
+from typing import Any, Callable, Iterable
+
+import numpy as np
+
+from sim_core.actuators.chain import ActuatorChain
+from sim_core.actuators.faults import FaultSet
+from sim_core.disturbances.time_functions import Disturbance
+from sim_core.integrators.reference import solve_ivp_step
+from sim_core.integrators.rk4 import rk4_step
+from sim_core.math import euler321_from_quat, quat_angle, quat_error, quat_from_euler321
+from sim_core.metrics import evaluate
+from sim_core.registry import component
+from sim_core.result import MemberStatus, Result
+from sim_core.scenario import Scenario, ScenarioError, member_documents, validate
+from sim_core.sensors.attitude_noise import AttitudeNoise
+from sim_core.sensors.rate_gyro import RateGyro
+from sim_core.state_layout import StateLayout
+
+MAIN = "main"
+
+
+class Simulation:
+    """Build with :meth:`from_document` (dispersions, overrides) or directly from one
+    validated scenario (all members identical)."""
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        members: int = 1,
+        seed: int | None = None,
+        member_offset: int = 0,
+        member_scenarios: list[Scenario] | None = None,
+    ):
+        self.scenario = scenario
+        self.seed = scenario.seed if seed is None else int(seed)
+        scs = member_scenarios if member_scenarios is not None else [scenario] * members
+        self.B = len(scs)
+        self.member_ids = np.arange(member_offset, member_offset + self.B, dtype=np.uint64)
+        self.member_offset = member_offset
+        try:
+            self._build(scs)
+        except (ValueError, KeyError) as e:
+            raise ScenarioError(f"{scenario.name}: {e}") from None
+        self.reset()
+
+    @classmethod
+    def from_document(
+        cls,
+        doc: dict,
+        members: int = 1,
+        seed: int | None = None,
+        member_offset: int = 0,
+        source: str = "scenario",
+        disperse: bool | None = None,
+    ) -> "Simulation":
+        """Members ``member_offset ..`` of the scenario ``doc``. Dispersions are drawn when
+        ``disperse`` is true; by default only for batches (``members > 1``), so that a single
+        run is the nominal scenario."""
+        base = validate(doc, source)
+        seed = base.seed if seed is None else int(seed)
+        if disperse is None:
+            disperse = members > 1
+        if not base.dispersions or not disperse:
+            return cls(base, members=members, seed=seed, member_offset=member_offset)
+        docs = member_documents(doc, members, seed, member_offset)
+        scs = [validate(d, f"{source} (member {member_offset + i})") for i, d in enumerate(docs)]
+        return cls(base, seed=seed, member_offset=member_offset, member_scenarios=scs)
+
+    # ------------------------------------------------------------------ construction
+
+    def _build(self, scs: list[Scenario]) -> None:
+        sc = scs[0]
+        self.plant = component("plant", sc.plant.kind)([s.plant for s in scs])
+        self.controllers = {MAIN: component("controller", sc.controller.kind)([s.controller for s in scs], self.plant)}
+        for name, c in sc.controller_options.items():
+            self.controllers[name] = component("controller", c.kind)(
+                [s.controller_options[name] for s in scs], self.plant
+            )
+        self.observer = None
+        if sc.observer is not None:
+            self.observer = component("observer", sc.observer.kind)([s.observer for s in scs], self.plant)
+        cmd_size = self.controllers[MAIN].command_shape[-1]
+        # the chain needs the channel shape for faults; build it with a placeholder first
+        probe = ActuatorChain(sc.actuators, self.plant, FaultSet([[]] * self.B, (1,)), cmd_size)
+        self.faults = FaultSet([s.faults for s in scs], probe.channel_shape)
+        self.chain = ActuatorChain(sc.actuators, self.plant, self.faults, cmd_size)
+        self.att_noise = AttitudeNoise(sc.sensors.attitude_noise) if sc.sensors.attitude_noise else None
+        self.gyro = RateGyro(sc.sensors.rate_gyro) if sc.sensors.rate_gyro else None
+        self.disturbance = Disturbance([s.disturbance for s in scs], self.plant.disturbance_shape[-1])
+        self.ref = self._reference(scs)
+        integ = sc.integrator
+        self.h = integ.step
+        self.n_steps = integ.n_steps
+        self.record_every = integ.record_every
+        self.ctrl_every = None if integ.control_period is None else int(round(integ.control_period / integ.step))
+        self.method = integ.method
+        blocks: dict[str, tuple[int, ...]] = {}
+        for k, v in self.plant.state_shapes().items():
+            blocks[f"plant.{k}"] = v
+        for k, v in self.chain.state_shapes().items():
+            blocks[f"actuator.{k}"] = v
+        if self.observer is not None:
+            for k, v in self.observer.state_shapes().items():
+                blocks[f"observer.{k}"] = v
+        for name, c in self.controllers.items():
+            for k, v in c.state_shapes().items():
+                blocks[f"controller.{name}.{k}"] = v
+        self.layout = StateLayout(blocks)
+        self.limit = sc.divergence_limit
+        self.timed_events = sorted(((e.t, e.path, e.value) for e in sc.events), key=lambda e: e[0])
+
+    def _reference(self, scs: list[Scenario]) -> dict[str, np.ndarray]:
+        qs = []
+        for s in scs:
+            r = s.reference
+            if r.euler321_deg is not None:
+                qs.append(quat_from_euler321(np.deg2rad(r.euler321_deg)))
+            else:
+                qs.append(np.asarray(r.quaternion if r.quaternion is not None else [1.0, 0, 0, 0]))
+        q = np.asarray(qs)
+        e = euler321_from_quat(q)
+        return {
+            "q": q,
+            "omega": np.asarray([s.reference.omega for s in scs]),
+            "p": np.asarray([s.reference.position for s in scs]),
+            "euler": e[:, ::-1].copy(),  # [roll, pitch, yaw] for the quadrotor's Θ
+        }
+
+    # ------------------------------------------------------------------ state
+
+    def reset(self) -> None:
+        B = self.B
+        parts = {f"plant.{k}": v for k, v in self.plant.initial_state().items()}
+        self.t = 0.0
+        self.k = 0
+        self.active = MAIN
+        self.observer_on = self.observer is not None
+        self.events: list[tuple[float, str, Any]] = []
+        self._event_i = 0
+        self._noise_counter = {"q": None, "w": None}
+        self._held: dict[str, Any] = {"noise_q": None, "noise_w": None, "u_cmd": None}
+        x = self.layout.pack(parts, B)
+        truth = self.plant.truth(self.layout_plant(x))
+        meas = dict(truth)
+        if self.observer is not None:
+            for k, v in self.observer.initial_state(meas).items():
+                parts[f"observer.{k}"] = v
+        for name, c in self.controllers.items():
+            for k, v in c.initial_state(meas).items():
+                parts[f"controller.{name}.{k}"] = v
+        self.x = self.layout.pack(parts, B)
+        self.status = [MemberStatus() for _ in range(B)]
+        self.frozen = np.zeros(B, dtype=bool)
+        self._aux: dict[str, np.ndarray] | None = None
+
+    def layout_plant(self, x: np.ndarray) -> dict[str, np.ndarray]:
+        s = self.layout.unpack(x)
+        return {k[6:]: v for k, v in s.items() if k.startswith("plant.")}
+
+    def _split(self, x: np.ndarray):
+        s = self.layout.unpack(x)
+        plant, obs, ctrl = {}, {}, {n: {} for n in self.controllers}
+        lag = s.get("actuator.actuator_lag")
+        for k, v in s.items():
+            if k.startswith("plant."):
+                plant[k[6:]] = v
+            elif k.startswith("observer."):
+                obs[k[9:]] = v
+            elif k.startswith("controller."):
+                _, name, key = k.split(".", 2)
+                ctrl[name][key] = v
+        return plant, lag, obs, ctrl
+
+    # ------------------------------------------------------------------ the closed loop
+
+    def _sample(self, t: float, truth: dict[str, np.ndarray]) -> None:
+        """Draw (or keep holding) the sensor noise for the step starting at ``t``."""
+        for key, sensor, sig in (("q", self.att_noise, "q"), ("w", self.gyro, "omega")):
+            if sensor is None or sig not in truth:
+                continue
+            counter = self.k if sensor.period is None else int(np.floor(t / sensor.period + 1e-9))
+            if counter != self._noise_counter[key]:
+                self._noise_counter[key] = counter
+                self._held["noise_" + key] = sensor.sample(self.seed, self.member_ids, counter, truth[sig].shape)
+
+    def _measure(self, truth, obs_states):
+        meas = dict(truth)
+        if self.att_noise is not None and "q" in truth:
+            meas["q"] = self.att_noise.apply(truth["q"], self._held["noise_q"])
+        if self.gyro is not None and "omega" in truth:
+            meas["omega"] = self.gyro.apply(truth["omega"], self._held["noise_w"])
+        est = {}
+        if self.observer is not None:
+            est = self.observer.estimate(obs_states, meas)
+            if self.observer_on:
+                meas.update(est)
+        return meas, est
+
+    def _deriv(self, t: float, x: np.ndarray):
+        plant_s, lag, obs_s, ctrl_s = self._split(x)
+        truth = self.plant.truth(plant_s)
+        meas, est = self._measure(truth, obs_s)
+        if self.ctrl_every is None:
+            u_cmd = self.controllers[self.active].command(t, meas, self.ref, ctrl_s[self.active])
+        else:
+            u_cmd = self._held["u_cmd"]
+        demand = self.chain.channels(u_cmd)
+        delivered = self.chain.output(t, demand, lag)
+        u_plant = self.chain.to_plant(delivered)
+        d = self.disturbance(t)
+        parts = {f"plant.{k}": v for k, v in self.plant.derivative(t, plant_s, u_plant, d).items()}
+        if lag is not None:
+            parts["actuator.actuator_lag"] = self.chain.lag_derivative(demand, lag)
+        if self.observer is not None:
+            for k, v in self.observer.derivative(t, obs_s, meas, u_plant).items():
+                parts[f"observer.{k}"] = v
+        for name, c in self.controllers.items():
+            for k, v in c.derivative(t, meas, self.ref, ctrl_s[name], delivered).items():
+                parts[f"controller.{name}.{k}"] = v
+        aux = {"truth": truth, "meas": meas, "est": est, "command": u_cmd, "delivered": delivered,
+               "u_plant": u_plant, "disturbance": d}
+        return self.layout.pack(parts, self.B), aux
+
+    def _step_once(self) -> dict[str, Any]:
+        while self._event_i < len(self.timed_events) and self.timed_events[self._event_i][0] <= self.t + 1e-9:
+            _, path, value = self.timed_events[self._event_i]
+            self._event_i += 1
+            self.set_switch(path, value)
+        plant_s, lag, obs_s, ctrl_s = self._split(self.x)
+        truth = self.plant.truth(plant_s)
+        self._sample(self.t, truth)
+        if self.ctrl_every is not None and self.k % self.ctrl_every == 0:
+            meas, _ = self._measure(truth, obs_s)
+            self._held["u_cmd"] = self.controllers[self.active].command(self.t, meas, self.ref, ctrl_s[self.active])
+        with np.errstate(all="ignore"):
+            if self.method == "rk4":
+                x_new, aux = rk4_step(self._deriv, self.t, self.x, self.h)
+            else:
+                sc = self.scenario.integrator
+                x_new, aux = solve_ivp_step(self._deriv, self.t, self.x, self.h, sc.rtol, sc.atol)
+            # project onto manifolds (unit quaternions)
+            parts = self.layout.unpack(x_new)
+            plant_new = self.plant.normalize({k[6:]: v for k, v in parts.items() if k.startswith("plant.")})
+            for k, v in plant_new.items():
+                parts[f"plant.{k}"] = v
+            x_new = self.layout.pack(parts, self.B)
+        self._check(x_new)
+        x_new[self.frozen] = self.x[self.frozen]
+        self.x = x_new
+        self.k += 1
+        self.t = self.k * self.h
+        return aux
+
+    def _check(self, x_new: np.ndarray) -> None:
+        bad = ~np.all(np.isfinite(x_new) & (np.abs(x_new) < self.limit), axis=1) & ~self.frozen
+        for b in np.flatnonzero(bad):
+            col = int(np.flatnonzero(~(np.isfinite(x_new[b]) & (np.abs(x_new[b]) < self.limit)))[0])
+            self.status[b] = MemberStatus("diverged", self.layout.block_of(col), float(self.t + self.h))
+        self.frozen |= bad
+
+    def step(self, n: int = 1) -> None:
+        """Advance ``n`` steps (not past the scenario's duration)."""
+        for _ in range(n):
+            if self.k >= self.n_steps:
+                return
+            self._aux = self._step_once()
+
+    # ------------------------------------------------------------------ signals
+
+    def signals_now(self, aux: dict[str, Any] | None = None) -> dict[str, np.ndarray]:
+        """All recordable signals at the current state (or from a stage-1 ``aux``)."""
+        if aux is None:
+            plant_s, lag, obs_s, ctrl_s = self._split(self.x)
+            truth = self.plant.truth(plant_s)
+            self._sample(self.t, truth)
+            with np.errstate(all="ignore"):
+                _, aux = self._deriv_at_current()
+        sig = dict(aux["truth"])
+        for k, v in aux["est"].items():
+            sig[f"{k}_hat"] = v
+            if k in aux["truth"]:
+                sig[f"{k}_error"] = aux["truth"][k] - v
+        if self.att_noise is not None and "q" in aux["meas"]:
+            sig["q_measured"] = aux["meas"]["q"]
+        sig["command"] = aux["command"]
+        sig["actuator_output"] = aux["delivered"]
+        sig.update(self.plant.control_signals(aux["u_plant"]))
+        sig["disturbance"] = aux["disturbance"]
+        if "q" in sig:
+            qref = self.ref["q"] if sig["q"].ndim == 2 else self.ref["q"][:, None, :]
+            qe = quat_error(sig["q"], qref)
+            sig["attitude_error"] = qe
+            sig["attitude_error_angle"] = quat_angle(qe)
+            sig["euler321"] = euler321_from_quat(sig["q"])
+        if "euler" in sig:
+            sig["euler_error"] = sig["euler"] - self.ref["euler"]
+        return sig
+
+    def _deriv_at_current(self):
+        if self.ctrl_every is not None:
+            plant_s, lag, obs_s, ctrl_s = self._split(self.x)
+            meas, _ = self._measure(self.plant.truth(plant_s), obs_s)
+            if self._held["u_cmd"] is None or self.k % self.ctrl_every == 0:
+                self._held["u_cmd"] = self.controllers[self.active].command(self.t, meas, self.ref, ctrl_s[self.active])
+        return self._deriv(self.t, self.x)
+
+    def snapshot(self) -> dict[str, Any]:
+        """Current time, state blocks and switches (copies)."""
+        return {
+            "t": self.t,
+            "step": self.k,
+            "state": {k: v.copy() for k, v in self.layout.unpack(self.x).items()},
+            "switches": self.switches(),
+            "status": [m.__dict__.copy() for m in self.status],
+        }
+
+    # ------------------------------------------------------------------ switches
+
+    def switches(self) -> dict[str, Any]:
+        """Every live switch path with its current value (member 0 for per-member gains)."""
+        out: dict[str, Any] = {"controller": self.active}
+        for name, c in self.controllers.items():
+            prefix = "controller" if name == MAIN else f"controller_options.{name}"
+            for g, v in c.gains.items():
+                out[f"{prefix}.{g}"] = v[0].tolist()
+        if self.observer is not None:
+            out["observer"] = self.observer_on
+        for i, n in enumerate(self.faults.names):
+            out[f"faults.{n}.enabled"] = self.faults.enabled[i]
+            out[f"faults.{n}.value"] = self.faults.value[i][0][self.faults.mask[i]].tolist()
+        if self.att_noise is not None:
+            out["sensors.attitude_noise.enabled"] = self.att_noise.enabled
+            out["sensors.attitude_noise.half_angle_deg"] = float(np.rad2deg(self.att_noise.beta))
+        if self.gyro is not None:
+            out["sensors.rate_gyro.enabled"] = self.gyro.enabled
+            out["sensors.rate_gyro.noise_std"] = self.gyro.std
+        out["disturbance.enabled"] = self.disturbance.enabled
+        if hasattr(self.plant, "adjacency"):
+            n = self.plant.n_agents
+            for i in range(n):
+                out[f"graph.reference_access.{i}"] = bool(self.plant.reference_gain[0, i] > 0)
+                for j in range(i + 1, n):
+                    out[f"graph.edge.{i}.{j}"] = float(self.plant.adjacency[0, i, j])
+        return out
+
+    def set_switch(self, path: str, value: Any) -> None:
+        """Change a switch now; recorded as an event ``(t, path, value)``."""
+        parts = path.split(".")
+        try:
+            self._apply_switch(parts, value)
+        except (KeyError, ValueError, IndexError, TypeError) as e:
+            msg = e.args[0] if e.args else str(e)
+            raise ValueError(f"switch {path!r}: {msg}") from None
+        self.events.append((self.t, path, value))
+
+    def _apply_switch(self, parts: list[str], value: Any) -> None:
+        head = parts[0]
+        if head == "controller" and len(parts) == 1:
+            if value not in self.controllers:
+                raise KeyError(f"unknown controller {value!r}; choices: {sorted(self.controllers)}")
+            self.active = value
+        elif head == "controller" and len(parts) == 2:
+            self.controllers[MAIN].set_gain(parts[1], value)
+        elif head == "controller_options" and len(parts) == 3:
+            if parts[1] not in self.controllers:
+                raise KeyError(f"unknown controller {parts[1]!r}")
+            self.controllers[parts[1]].set_gain(parts[2], value)
+        elif head == "observer" and len(parts) == 1:
+            if self.observer is None:
+                raise KeyError("this scenario has no observer")
+            self.observer_on = bool(value)
+        elif head == "faults" and len(parts) == 3:
+            if parts[2] == "enabled":
+                self.faults.set_enabled(parts[1], bool(value))
+            elif parts[2] == "value":
+                self.faults.set_value(parts[1], value)
+            elif parts[2] == "onset":
+                self.faults.onset[self.faults.index(parts[1])] = float(value)
+            else:
+                raise KeyError("fault switches are enabled, value, onset")
+        elif head == "sensors" and len(parts) == 3:
+            sensor = {"attitude_noise": self.att_noise, "rate_gyro": self.gyro}.get(parts[1])
+            if sensor is None:
+                raise KeyError(f"no sensor {parts[1]!r} in this scenario")
+            if parts[2] == "enabled":
+                sensor.enabled = bool(value)
+            elif parts[2] == "half_angle_deg" and sensor is self.att_noise:
+                sensor.beta = float(np.deg2rad(_finite(value)))
+            elif parts[2] == "noise_std" and sensor is self.gyro:
+                sensor.std = _finite(value)
+            else:
+                raise KeyError(f"unknown sensor switch {parts[2]!r}")
+        elif head == "disturbance" and parts[1:] == ["enabled"]:
+            self.disturbance.enabled = bool(value)
+        elif head == "graph" and hasattr(self.plant, "adjacency"):
+            n = self.plant.n_agents
+            if parts[1] == "edge" and len(parts) == 4:
+                i, j = int(parts[2]), int(parts[3])
+                if not (0 <= i < n and 0 <= j < n and i != j):
+                    raise IndexError(f"no edge {i}-{j} among {n} agents")
+                self.plant.adjacency[:, i, j] = self.plant.adjacency[:, j, i] = _finite(value)
+            elif parts[1] == "reference_access" and len(parts) == 3:
+                i = int(parts[2])
+                if not 0 <= i < n:
+                    raise IndexError(f"no agent {i}")
+                self.plant.reference_gain[:, i] = 1.0 if value else 0.0
+            else:
+                raise KeyError("graph switches are graph.edge.I.J and graph.reference_access.I")
+        else:
+            raise KeyError("unknown switch; see Simulation.switches() for the list")
+
+    # ------------------------------------------------------------------ run
+
+    def run(self, progress: Callable[[float], None] | None = None, record: Iterable[str] | None = None) -> Result:
+        """Run to the end of the scenario, recording every ``record_every``-th step."""
+        names = list(record) if record is not None else self.scenario.record
+        t0 = _time.perf_counter()
+        n_rec = (self.n_steps - self.k + self.record_every - 1) // self.record_every + 1
+        buf: dict[str, np.ndarray] | None = None
+        times = np.empty(n_rec)
+        r = 0
+        report_every = max(1, self.n_steps // 200)
+        while True:
+            at_end = self.k >= self.n_steps
+            if at_end:
+                self._rec_t = self.t
+                sig = self.signals_now()
+            else:
+                aux = self._step_once_keep_t()
+                sig = self.signals_now(aux) if aux is not None else None
+            if sig is not None:
+                if buf is None:
+                    keep = names if names is not None else list(sig)
+                    missing = [n for n in keep if n not in sig]
+                    if missing:
+                        raise ScenarioError(f"record: unknown signals {missing}; available: {sorted(sig)}")
+                    buf = {n: np.empty((self.B, n_rec) + sig[n].shape[1:]) for n in keep}
+                for n, arr in buf.items():
+                    arr[:, r] = sig[n]
+                times[r] = self._rec_t
+                r += 1
+            if at_end:
+                break
+            if progress is not None and self.k % report_every == 0:
+                progress(self.k / self.n_steps)
+        if progress is not None:
+            progress(1.0)
+        t = times[:r]
+        signals = {n: a[:, :r] for n, a in buf.items()}
+        metrics = {}
+        for m in self.scenario.metrics:
+            try:
+                metrics[m.name] = evaluate(m, t, signals)
+            except KeyError as e:
+                raise ScenarioError(f"{self.scenario.name}: {e.args[0]}") from None
+        return Result(
+            scenario=self.scenario.name,
+            t=t,
+            signals=signals,
+            metrics=metrics,
+            events=list(self.events),
+            members=[MemberStatus(**m.__dict__) for m in self.status],
+            member_offset=self.member_offset,
+            wall_time=_time.perf_counter() - t0,
+            steps=self.k,
+        )
+
+    def _step_once_keep_t(self):
+        """One step; returns the stage-1 signals at the step's start time when that time is
+        a recording time, else None."""
+        rec = self.k % self.record_every == 0
+        self._rec_t = self.t
+        aux = self._step_once()
+        return aux if rec else None
+
+
+def _finite(v: Any) -> float:
+    f = float(v)
+    if not np.isfinite(f):
+        raise ValueError(f"expected a finite number, got {v!r}")
+    return f
