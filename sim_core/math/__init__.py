@@ -6,7 +6,7 @@ axis holds the components. There is exactly one implementation of each operation
 components import it rather than re-deriving it.
 """
 
-from sim_core.math.functions import sig, saturate, sat_linear, sign0  # noqa: F401
+from sim_core.math.functions import cross, sig, saturate, sat_linear, sign0  # noqa: F401
 from sim_core.math.rotation import skew, dcm_from_quat, quat_from_dcm  # noqa: F401
 from sim_core.math.quaternion import (  # noqa: F401
     quat_multiply,

@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from sim_core.math.functions import cross
 from sim_core.math.quaternion import (
     pure,
     quat_conjugate,
@@ -75,7 +76,7 @@ def dual_cross(a: ArrayLike, b: ArrayLike) -> NDArray[np.float64]:
     """``â × b̂ = a × b + ε (a × b' + a' × b)`` (15)."""
     a0, a1 = _split(a, 3)
     b0, b1 = _split(b, 3)
-    return np.concatenate([np.cross(a0, b0), np.cross(a0, b1) + np.cross(a1, b0)], -1)
+    return np.concatenate([cross(a0, b0), cross(a0, b1) + cross(a1, b0)], -1)
 
 
 def dual_swap(a: ArrayLike) -> NDArray[np.float64]:

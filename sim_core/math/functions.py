@@ -35,3 +35,13 @@ def saturate(x: ArrayLike, limit: ArrayLike | None) -> NDArray[np.float64]:
 def sat_linear(x: ArrayLike, limit: ArrayLike, slope: ArrayLike = 1.0) -> NDArray[np.float64]:
     """Linear function clipped at ``±limit``: ``clip(slope * x, -limit, limit)``."""
     return saturate(np.asarray(slope, dtype=float) * np.asarray(x, dtype=float), limit)
+
+
+def cross(a: ArrayLike, b: ArrayLike) -> NDArray[np.float64]:
+    """``a × b`` over the last axis (written out: ``np.cross`` spends most of its time on
+    axis bookkeeping for 3-vectors)."""
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], -1)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from sim_core.math.functions import cross
 from sim_core.math.rotation import skew
 
 
@@ -39,7 +40,7 @@ def mrp_kinematics(s: ArrayLike, omega: ArrayLike) -> NDArray[np.float64]:
     s = np.asarray(s, dtype=float)
     omega = np.asarray(omega, dtype=float)
     s2 = np.sum(s * s, -1, keepdims=True)
-    return 0.25 * ((1.0 - s2) * omega + 2.0 * np.cross(s, omega) + 2.0 * s * np.sum(s * omega, -1, keepdims=True))
+    return 0.25 * ((1.0 - s2) * omega + 2.0 * cross(s, omega) + 2.0 * s * np.sum(s * omega, -1, keepdims=True))
 
 
 def mrp_B(s: ArrayLike) -> NDArray[np.float64]:

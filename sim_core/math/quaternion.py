@@ -15,6 +15,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from sim_core.math.functions import cross  # noqa: E402
+
 _EPS = 1e-12
 
 
@@ -66,8 +68,8 @@ def quat_rotate(q: ArrayLike, v: ArrayLike) -> NDArray[np.float64]:
     v = np.asarray(v, dtype=float)
     q0 = q[..., :1]
     qv = q[..., 1:]
-    t = 2.0 * np.cross(qv, v)
-    return v + q0 * t + np.cross(qv, t)
+    t = 2.0 * cross(qv, v)
+    return v + q0 * t + cross(qv, t)
 
 
 def quat_error(q: ArrayLike, q_ref: ArrayLike) -> NDArray[np.float64]:

@@ -19,7 +19,7 @@ from typing import Literal, Optional, Sequence
 import numpy as np
 from pydantic import Field, model_validator
 
-from sim_core.math import quat_kinematics, quat_normalize
+from sim_core.math import cross, quat_kinematics, quat_normalize
 from sim_core.plants._base import Plant
 from sim_core.registry import ComponentParams, register
 from sim_core.types import Inertia, Quaternion, Vector3
@@ -103,7 +103,7 @@ class Formation(Plant):
         w = s["omega"]
         H = np.einsum("bnij,bnj->bni", self.J, w)
         d = d if d.ndim == 3 else d[:, None, :]
-        wdot = np.einsum("bnij,bnj->bni", self.J_inv, u + d - np.cross(w, H))
+        wdot = np.einsum("bnij,bnj->bni", self.J_inv, u + d - cross(w, H))
         return {"q": quat_kinematics(s["q"], w), "omega": wdot}
 
     def normalize(self, s):

@@ -26,7 +26,7 @@ from typing import Literal, Sequence
 import numpy as np
 from pydantic import Field
 
-from sim_core.math import dcm_from_quat, quat_kinematics, quat_normalize
+from sim_core.math import cross, dcm_from_quat, quat_kinematics, quat_normalize
 from sim_core.math.dual_quaternion import dq_from_pose
 from sim_core.plants._base import Plant
 from sim_core.registry import ComponentParams, register
@@ -112,28 +112,28 @@ class RelativePose(Plant):
         C = np.swapaxes(dcm_from_quat(q), -1, -2)
         mv = lambda M, x: np.einsum("bij,bj->bi", M, x)  # noqa: E731
         ww = mv(C, w_l)
-        uu = mv(C, v_l) + np.cross(ww, p)
+        uu = mv(C, v_l) + cross(ww, p)
         wf = w + ww
         vf = v + uu
         wd_c = mv(C, wd_l)
         r_f = mv(C, r_l) + p
         rn = np.linalg.norm(r_f, axis=-1, keepdims=True)
         f_g = -self.mu * self.m * r_f / rn**3
-        tau_g = 3.0 * self.mu / rn**5 * np.cross(r_f, mv(self.J, r_f))
+        tau_g = 3.0 * self.mu / rn**5 * cross(r_f, mv(self.J, r_f))
         f = u_in[:, :3] + d[:, :3]
         tau = u_in[:, 3:] + d[:, 3:]
         vdot = (
-            -np.cross(wf, vf)
-            + np.cross(w, uu)
-            + np.cross(v, ww)
-            - (mv(C, vd_l) + np.cross(wd_c, p))
+            -cross(wf, vf)
+            + cross(w, uu)
+            + cross(v, ww)
+            - (mv(C, vd_l) + cross(wd_c, p))
             + (f_g + f) / self.m
         )
         Jw = mv(self.J, wf)
-        wdot = mv(self.J_inv, -np.cross(wf, Jw) + tau_g + tau) + np.cross(w, ww) - wd_c
+        wdot = mv(self.J_inv, -cross(wf, Jw) + tau_g + tau) + cross(w, ww) - wd_c
         return {
             "q": quat_kinematics(q, w),
-            "p": v - np.cross(w, p),
+            "p": v - cross(w, p),
             "omega": wdot,
             "v": vdot,
             "nu": nud[:, None],

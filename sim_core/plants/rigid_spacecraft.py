@@ -25,7 +25,7 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from sim_core.actuators.wheel_friction import WheelFriction, WheelFrictionParams
-from sim_core.math import dcm_from_quat, quat_kinematics, quat_normalize
+from sim_core.math import cross, dcm_from_quat, quat_kinematics, quat_normalize
 from sim_core.plants._base import Plant, State
 from sim_core.registry import ComponentParams, register
 from sim_core.stacking import common, stack
@@ -125,7 +125,7 @@ class RigidSpacecraft(Plant):
             out["wheel_speed"] = -(u + df) / self.Jw
         else:
             torque = torque + u
-        out["omega"] = self._matvec(self.J_inv, torque - np.cross(w, H))
+        out["omega"] = self._matvec(self.J_inv, torque - cross(w, H))
         return out
 
     def normalize(self, s):

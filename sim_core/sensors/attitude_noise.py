@@ -17,7 +17,7 @@ from typing import Literal, Optional
 import numpy as np
 from pydantic import BaseModel, Field
 
-from sim_core.math import quat_canonical, quat_exp, quat_multiply
+from sim_core.math import cross, quat_canonical, quat_exp, quat_multiply
 from sim_core.sensors.random_streams import uniform
 from sim_core.types import NonNegFloat, PosFloat
 
@@ -37,9 +37,9 @@ def _cap_direction(u_cos: np.ndarray, u_az: np.ndarray, beta: float, axis: np.nd
     cb = 1.0 - u_cos * (1.0 - np.cos(beta))
     sb = np.sqrt(np.maximum(0.0, 1.0 - cb**2))
     ref = np.where(np.abs(axis[..., :1]) < 0.9, np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
-    a = np.cross(axis, ref)
+    a = cross(axis, ref)
     a /= np.linalg.norm(a, axis=-1, keepdims=True)
-    b = np.cross(axis, a)
+    b = cross(axis, a)
     phi = 2.0 * np.pi * u_az
     return cb[..., None] * axis + sb[..., None] * (np.cos(phi)[..., None] * a + np.sin(phi)[..., None] * b)
 

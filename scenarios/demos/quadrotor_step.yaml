@@ -1,0 +1,20 @@
+name: quadrotor_step
+description: >
+  Quadrotor attitude (seed-001 Table 1 inertias, plus-configuration rotors) taking a
+  20°/15°/30° roll/pitch/yaw step under an Euler-angle PD law at 400 Hz.
+plant:
+  kind: quadrotor_attitude
+  inertia: [0.0119, 0.0131, 0.0232]
+  rotors: {kind: plus, arm_length: 0.225, drag_ratio: 0.05}
+  initial: {euler_deg: [0, 0, 0], omega_deg: [0, 0, 0]}
+controller: {kind: quadrotor_pd, kp: 36.0, kd: 12.0}
+faults:
+  - {name: rotor1_weak, kind: loss_of_effectiveness, channels: [0], value: 0.7, onset: 1.0, enabled: false}
+reference:
+  euler321_deg: [30, 15, 20]   # [yaw, pitch, roll]
+integrator: {step: 0.0025, duration: 3.0, control_period: 0.0025}
+metrics:
+  - {name: settling_time, kind: settling_time, signal: euler_error, threshold: 0.0175}
+  - {name: overshoot, kind: overshoot, signal: euler_error}
+dispersions:
+  - {path: plant.initial.euler_deg, distribution: normal, std: 5.0}

@@ -1,0 +1,32 @@
+name: spacecraft_slew
+description: >
+  Rigid spacecraft with three reaction wheels (Stribeck friction, 1 N·m limit, 0.05 s lag)
+  slewing 97° to the reference under a quaternion PD law, with a small sinusoidal disturbance.
+plant:
+  kind: rigid_spacecraft
+  inertia: [[20, 1.2, 0.9], [1.2, 17, 1.4], [0.9, 1.4, 15]]
+  wheels:
+    kind: reaction_wheels
+    inertia: [0.0063, 0.0063, 0.0063]
+    friction: {kind: stribeck}
+  initial:
+    q: [0.663, -0.6, 0.4, -0.2]
+    omega: [0, 0, 0]
+controller: {kind: quaternion_pd, kp: 10.0, kd: 15.0}
+controller_options:
+  basilisk_mrp: {kind: mrp_feedback, K: 5.0, P: 15.0}
+actuators: {saturation: 1.0, lag_time_constant: 0.05}
+faults:
+  - {name: wheel_x_weak, kind: loss_of_effectiveness, channels: [0], value: 0.5, onset: 10.0, enabled: false}
+sensors:
+  attitude_noise: {model: rotation, half_angle_deg: 0.05, period: 0.1, enabled: false}
+disturbance:
+  terms:
+    - {kind: sinusoid, amplitude: [0.01, 0.01, 0.01], frequency: [1, 1, 2], phase: [0, 1.5707963267948966, 0]}
+integrator: {step: 0.01, duration: 60.0}
+metrics:
+  - {name: settling_time, kind: settling_time, signal: attitude_error_angle, threshold: 0.0175}
+  - {name: energy, kind: energy, signal: torque}
+  - {name: final_error, kind: steady_state_error, signal: attitude_error_angle, window: 5.0}
+dispersions:
+  - {path: plant.initial.q, distribution: rotation, std: 10.0}

@@ -1,0 +1,43 @@
+"""A batch equals its members run one by one, with dispersions and noise."""
+
+import numpy as np
+import pytest
+
+from sim_core.scenario import apply_overrides
+from sim_core.simulation import Simulation
+
+
+@pytest.mark.parametrize(
+    "sid, extra",
+    [
+        ("demos/spacecraft_slew", {"sensors.attitude_noise.enabled": True, "integrator.duration": 4.0}),
+        ("peers/basilisk_mrp_feedback", {"integrator.duration": 5.0}),
+        ("demos/formation_sync", {"integrator.duration": 10.0}),
+        ("demos/quadrotor_step", {"integrator.duration": 0.5}),
+    ],
+)
+def test_batch_equals_members_alone(scenario_doc, sid, extra):
+    doc = apply_overrides(scenario_doc(sid), extra)
+    batch = Simulation.from_document(doc, members=4, seed=11).run()
+    for i in (0, 3):
+        alone = Simulation.from_document(doc, members=1, seed=11, member_offset=i, disperse=True).run()
+        for name, sig in batch.signals.items():
+            np.testing.assert_allclose(sig[i], alone.signals[name][0], rtol=0, atol=1e-12, err_msg=name)
+    # members really differ (the dispersions are drawn)
+    q = batch.signals["q"][:, 0]
+    assert np.abs(q[0] - q[1]).max() > 1e-3
+
+
+def test_seed_changes_draws(scenario_doc):
+    doc = scenario_doc("peers/basilisk_mrp_feedback")
+    a = Simulation.from_document(doc, members=2, seed=1)
+    b = Simulation.from_document(doc, members=2, seed=2)
+    assert np.abs(a.x - b.x).max() > 1e-3
+    c = Simulation.from_document(doc, members=2, seed=1)
+    np.testing.assert_array_equal(a.x, c.x)
+
+
+def test_single_run_is_nominal(scenario_doc):
+    doc = scenario_doc("peers/basilisk_mrp_feedback")
+    sim = Simulation.from_document(doc)
+    np.testing.assert_allclose(sim.layout_plant(sim.x)["omega"][0], [0.01, -0.01, 0.005])

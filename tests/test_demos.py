@@ -1,0 +1,28 @@
+"""Every bundled demo validates, runs in seconds and does what its description says."""
+
+import numpy as np
+import pytest
+
+from attlab.catalog import entries
+from sim_core.scenario import read_document, validate
+from sim_core.simulation import Simulation
+
+
+def test_every_bundled_scenario_validates():
+    ids = [e.id for e in entries()]
+    assert len(ids) >= 5
+    for e in entries():
+        validate(read_document(e.path), str(e.path))
+
+
+@pytest.mark.parametrize("sid, metric, bound", [
+    ("demos/spacecraft_slew", "settling_time", 30.0),
+    ("demos/quadrotor_step", "settling_time", 2.0),
+    ("demos/formation_sync", "settling_time", 145.0),
+    ("demos/chaser_approach", "position_settling", 180.0),
+])
+def test_demo_converges(scenario_doc, sid, metric, bound):
+    res = Simulation.from_document(scenario_doc(sid)).run()
+    assert res.status == "done"
+    assert res.metrics[metric][0] < bound
+    assert all(np.isfinite(v).all() for v in res.signals.values())

@@ -1,0 +1,221 @@
+"""Identities of the shared rotation math, batched, and agreement between representations."""
+
+import numpy as np
+import pytest
+
+from sim_core.math import (
+    dcm_from_quat,
+    euler321_from_quat,
+    mrp_from_quat,
+    mrp_kinematics,
+    mrp_shadow,
+    pure,
+    quat_angle,
+    quat_canonical,
+    quat_conjugate,
+    quat_error,
+    quat_exp,
+    quat_from_dcm,
+    quat_from_euler321,
+    quat_from_mrp,
+    quat_from_rotvec,
+    quat_kinematics,
+    quat_log,
+    quat_multiply,
+    quat_normalize,
+    quat_rotate,
+    quat_to_rotvec,
+    sat_linear,
+    saturate,
+    sig,
+    skew,
+)
+from sim_core.math.dual_quaternion import (
+    dq_adjoint,
+    dq_conjugate,
+    dq_from_pose,
+    dq_log,
+    dq_multiply,
+    dq_to_pose,
+    dual_cross,
+    dual_inertia_apply,
+    dual_inertia_solve,
+    dual_inner,
+    dual_swap,
+)
+
+rng = np.random.default_rng(7)
+N = 200
+
+
+def rand_q(n=N):
+    return quat_normalize(rng.standard_normal((n, 4)))
+
+
+def test_product_associative_and_norm_preserving():
+    p, q, r = rand_q(), rand_q(), rand_q()
+    np.testing.assert_allclose(quat_multiply(quat_multiply(p, q), r), quat_multiply(p, quat_multiply(q, r)), atol=1e-14)
+    np.testing.assert_allclose(np.linalg.norm(quat_multiply(p, q), axis=-1), 1.0, atol=1e-14)
+
+
+def test_hamilton_units():
+    i, j, k = np.eye(4)[1], np.eye(4)[2], np.eye(4)[3]
+    np.testing.assert_allclose(quat_multiply(i, j), k)
+    np.testing.assert_allclose(quat_multiply(j, k), i)
+    np.testing.assert_allclose(quat_multiply(i, i), [-1, 0, 0, 0])
+
+
+def test_conjugate_is_inverse():
+    q = rand_q()
+    np.testing.assert_allclose(quat_multiply(q, quat_conjugate(q)), np.tile([1, 0, 0, 0], (N, 1)), atol=1e-14)
+
+
+def test_rotate_matches_sandwich_and_dcm():
+    q, v = rand_q(), rng.standard_normal((N, 3))
+    sandwich = quat_multiply(quat_multiply(q, pure(v)), quat_conjugate(q))[:, 1:]
+    np.testing.assert_allclose(quat_rotate(q, v), sandwich, atol=1e-13)
+    np.testing.assert_allclose(np.einsum("bij,bj->bi", dcm_from_quat(q), v), sandwich, atol=1e-13)
+    R = dcm_from_quat(q)
+    np.testing.assert_allclose(R @ np.swapaxes(R, 1, 2), np.broadcast_to(np.eye(3), R.shape), atol=1e-13)
+    np.testing.assert_allclose(np.linalg.det(R), 1.0, atol=1e-12)
+
+
+def test_paper_dcm_is_transpose():
+    # seed-000 eq. (21): C(q) = (q0² - qvᵀqv) I + 2 qv qvᵀ - 2 q0 S(qv) maps inertial → body
+    q = rand_q()
+    q0, qv = q[:, 0, None, None], q[:, 1:]
+    C = (q0**2 - np.sum(qv**2, -1)[:, None, None]) * np.eye(3) + 2 * qv[:, :, None] * qv[:, None, :] - 2 * q0 * skew(qv)
+    np.testing.assert_allclose(C, np.swapaxes(dcm_from_quat(q), 1, 2), atol=1e-13)
+
+
+def test_dcm_roundtrip():
+    q = quat_canonical(rand_q())
+    np.testing.assert_allclose(quat_from_dcm(dcm_from_quat(q)), q, atol=1e-12)
+
+
+def test_exp_log_rotvec():
+    phi = rng.uniform(-1, 1, (N, 3)) * 2.5
+    q = quat_from_rotvec(phi)
+    np.testing.assert_allclose(np.linalg.norm(q, axis=-1), 1.0, atol=1e-14)
+    np.testing.assert_allclose(quat_exp(quat_log(q)), q, atol=1e-12)
+    keep = np.linalg.norm(phi, axis=-1) < np.pi
+    np.testing.assert_allclose(quat_to_rotvec(q)[keep], phi[keep], atol=1e-12)
+    np.testing.assert_allclose(quat_angle(q)[keep], np.linalg.norm(phi, axis=-1)[keep], atol=1e-12)
+    assert np.allclose(quat_log(np.array([1.0, 0, 0, 0])), 0.0)
+
+
+def test_error_quaternion():
+    q, r = rand_q(), rand_q()
+    e = quat_error(q, r)
+    assert np.all(e[:, 0] >= 0)
+    # r ⊗ e reproduces q up to sign
+    back = quat_multiply(r, e)
+    np.testing.assert_allclose(np.abs(np.sum(back * q, -1)), 1.0, atol=1e-13)
+    np.testing.assert_allclose(quat_error(q, q), np.tile([1.0, 0, 0, 0], (N, 1)), atol=1e-14)
+
+
+def test_kinematics_is_half_E_omega():
+    q, w = rand_q(), rng.standard_normal((N, 3))
+    q0, qv = q[:, :1], q[:, 1:]
+    E_w = np.concatenate([-np.sum(qv * w, -1, keepdims=True), q0 * w + np.cross(qv, w)], -1)
+    np.testing.assert_allclose(quat_kinematics(q, w), 0.5 * E_w, atol=1e-14)
+
+
+def test_mrp_roundtrip_shadow_and_kinematics():
+    q = rand_q()
+    s = mrp_from_quat(q)
+    assert np.all(np.linalg.norm(s, axis=-1) <= 1 + 1e-12)
+    np.testing.assert_allclose(quat_canonical(quat_from_mrp(s)), quat_canonical(q), atol=1e-12)
+    big = s / np.sum(s * s, -1, keepdims=True) * -1.0  # shadow set of s, |σˢ| >= 1
+    np.testing.assert_allclose(mrp_shadow(big), s, atol=1e-12)
+    np.testing.assert_allclose(quat_canonical(quat_from_mrp(big)), quat_canonical(q), atol=1e-12)
+    # σ̇ from B(σ)ω/4 equals the derivative of σ(q(t)) under q̇ = ½ q ⊗ ω
+    w, h = rng.standard_normal((N, 3)), 1e-6
+    dq = quat_kinematics(q, w)
+    fd = (mrp_from_quat(q + h * dq) - mrp_from_quat(q - h * dq)) / (2 * h)
+    np.testing.assert_allclose(mrp_kinematics(s, w), fd, atol=1e-6)
+
+
+def test_euler321_roundtrip_and_axis_order():
+    ang = np.stack([rng.uniform(-3, 3, N), rng.uniform(-1.5, 1.5, N), rng.uniform(-3, 3, N)], -1)
+    np.testing.assert_allclose(euler321_from_quat(quat_from_euler321(ang)), ang, atol=1e-10)
+    # pure yaw is a rotation about z
+    q = quat_from_euler321(np.array([0.3, 0.0, 0.0]))
+    np.testing.assert_allclose(q, quat_from_rotvec(np.array([0, 0, 0.3])), atol=1e-15)
+    # 3-2-1: q = qz(ψ) ⊗ qy(θ) ⊗ qx(φ)
+    a = ang[0]
+    comp = quat_multiply(quat_multiply(quat_from_rotvec([0, 0, a[0]]), quat_from_rotvec([0, a[1], 0])),
+                         quat_from_rotvec([a[2], 0, 0]))
+    np.testing.assert_allclose(quat_from_euler321(a), comp, atol=1e-14)
+
+
+def test_skew_and_sig_and_saturation():
+    a, b = rng.standard_normal((N, 3)), rng.standard_normal((N, 3))
+    np.testing.assert_allclose(np.einsum("bij,bj->bi", skew(a), b), np.cross(a, b), atol=1e-14)
+    x = np.array([-8.0, -0.25, 0.0, 0.25, 8.0])
+    np.testing.assert_allclose(sig(x, 1 / 3), [-2.0, -0.25 ** (1 / 3), 0.0, 0.25 ** (1 / 3), 2.0])
+    np.testing.assert_allclose(sig(x, 1.0), x)
+    np.testing.assert_allclose(saturate(x, 1.0), [-1, -0.25, 0, 0.25, 1])
+    np.testing.assert_allclose(sat_linear(x, 1.0, 2.0), [-1, -0.5, 0, 0.5, 1])
+
+
+def test_dual_quaternion_pose_composition():
+    # q̂_ac = q̂_ab ∘ q̂_bc: rotations compose; positions add in the right frames
+    q1, q2 = rand_q(), rand_q()
+    p1, p2 = rng.standard_normal((N, 3)), rng.standard_normal((N, 3))
+    a, b = dq_from_pose(q1, p1), dq_from_pose(q2, p2)
+    c = dq_multiply(a, b)
+    qc, pc = dq_to_pose(c)
+    np.testing.assert_allclose(qc, quat_multiply(q1, q2), atol=1e-13)
+    # p expressed in the final body frame: p_c = R(q2)ᵀ p1 + p2
+    np.testing.assert_allclose(pc, quat_rotate(quat_conjugate(q2), p1) + p2, atol=1e-12)
+    # unit dual quaternion: q̂ ∘ q̂* = 1
+    one = dq_multiply(a, dq_conjugate(a))
+    np.testing.assert_allclose(one, np.tile([1, 0, 0, 0, 0, 0, 0, 0], (N, 1)), atol=1e-13)
+
+
+def test_dual_log_is_rotvec_plus_position():
+    phi = rng.uniform(-1, 1, (N, 3))
+    q, p = quat_from_rotvec(phi), rng.standard_normal((N, 3))
+    lg = 2 * dq_log(dq_from_pose(q, p))
+    np.testing.assert_allclose(lg[:, :3], phi, atol=1e-12)
+    np.testing.assert_allclose(lg[:, 3:], p, atol=1e-12)
+
+
+def test_dual_adjoint_formula():
+    # q̂* ∘ (w + ε u) ∘ q̂ = C w + ε (C u + (C w) × p), C = R(q)ᵀ (seed-002 §2.2)
+    q, p = rand_q(), rng.standard_normal((N, 3))
+    w, u = rng.standard_normal((N, 3)), rng.standard_normal((N, 3))
+    out = dq_adjoint(dq_from_pose(q, p), np.concatenate([w, u], -1))
+    Cw, Cu = quat_rotate(quat_conjugate(q), w), quat_rotate(quat_conjugate(q), u)
+    np.testing.assert_allclose(out[:, :3], Cw, atol=1e-12)
+    np.testing.assert_allclose(out[:, 3:], Cu + np.cross(Cw, p), atol=1e-12)
+
+
+def test_dual_operators():
+    a, b = rng.standard_normal((N, 6)), rng.standard_normal((N, 6))
+    cr = dual_cross(a, b)
+    np.testing.assert_allclose(cr[:, :3], np.cross(a[:, :3], b[:, :3]))
+    np.testing.assert_allclose(cr[:, 3:], np.cross(a[:, :3], b[:, 3:]) + np.cross(a[:, 3:], b[:, :3]))
+    np.testing.assert_allclose(dual_swap(dual_swap(a)), a)
+    np.testing.assert_allclose(dual_inner(a, b), np.sum(a * b, -1))
+    m = rng.uniform(1, 10, N)
+    J = np.einsum("bij,bkj->bik", A := rng.standard_normal((N, 3, 3)), A) + np.eye(3)
+    mom = dual_inertia_apply(m, J, a)  # m v + ε J ω for a = ω + ε v
+    np.testing.assert_allclose(mom[:, :3], m[:, None] * a[:, 3:])
+    np.testing.assert_allclose(dual_inertia_solve(m, J, mom), a, atol=1e-10)
+
+
+@pytest.mark.parametrize("shape", [(4,), (3, 4), (2, 5, 4)])
+def test_batched_shapes(shape):
+    q = quat_normalize(rng.standard_normal(shape))
+    assert quat_multiply(q, q).shape == shape
+    assert dcm_from_quat(q).shape == shape[:-1] + (3, 3)
+    assert euler321_from_quat(q).shape == shape[:-1] + (3,)
+
+
+def test_cross_matches_numpy():
+    from sim_core.math import cross
+
+    a, b = rng.standard_normal((N, 5, 3)), rng.standard_normal((N, 1, 3))
+    np.testing.assert_allclose(cross(a, b), np.cross(a, b), atol=1e-14)
