@@ -436,6 +436,8 @@ class Simulation:
     def run(self, progress: Callable[[float], None] | None = None, record: Iterable[str] | None = None) -> Result:
         """Run to the end of the scenario, recording every ``record_every``-th step."""
         names = list(record) if record is not None else self.scenario.record
+        if names is not None:  # metrics need their signals whatever the record list says
+            names = names + [m.signal for m in self.scenario.metrics if m.signal not in names]
         t0 = _time.perf_counter()
         n_rec = (self.n_steps - self.k + self.record_every - 1) // self.record_every + 1
         buf: dict[str, np.ndarray] | None = None
