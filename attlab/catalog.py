@@ -30,6 +30,8 @@ def entries() -> list[Entry]:
     root = scenarios_root()
     out = []
     for p in sorted(root.rglob("*.yaml")):
+        if p.name.startswith("_"):  # shared blocks for `extends:`, not scenarios
+            continue
         sid = p.relative_to(root).with_suffix("").as_posix()
         try:
             doc = read_document(p)

@@ -4,10 +4,11 @@ norm over the components, or one component.
 
 - settling time: the first recorded time after the last sample with ``y > threshold``
   (``t[0]`` if it never exceeds, ``inf`` if it still exceeds at the end)
-- steady-state error: mean of ``y`` over the final ``window`` seconds (default: last 10 %)
+- steady-state error: mean (``steady_state_error``) or maximum (``steady_state_max``) of ``y``
+  over the final ``window`` seconds (default: last 10 %)
 - overshoot: ``max(0, max_t(-sgn(x_c(0)) x_c(t))) / |x_c(0)|`` per component, worst component
-- energy ``∫ ‖u‖² dt`` and effort ``∫ ‖u‖ dt`` (trapezoidal rule)
-- RMSE ``sqrt(mean y²)``, final value, maximum
+- energy ``∫ ‖u‖² dt`` and effort ``∫ ‖u‖ dt`` (trapezoidal rule; up to ``until`` when given)
+- RMSE ``sqrt(mean y²)`` (over the final ``window`` when given), final value, maximum
 - Euler-angle path length: ``Σ ‖Θ_{k+1} - Θ_k‖`` of the unwrapped 3-2-1 angles of a quaternion
   signal (seed-000 Fig. 13)
 """
@@ -48,9 +49,12 @@ def settling_time(y: np.ndarray, t: np.ndarray, threshold: float) -> np.ndarray:
 
 
 def steady_state_error(y: np.ndarray, t: np.ndarray, window: float | None) -> np.ndarray:
+    return y[:, final_window(t, window)].mean(axis=1)
+
+
+def final_window(t: np.ndarray, window: float | None) -> np.ndarray:
     w = window if window is not None else 0.1 * (t[-1] - t[0])
-    sel = t >= t[-1] - w - 1e-12
-    return y[:, sel].mean(axis=1)
+    return t >= t[-1] - w - 1e-12
 
 
 def overshoot(x: np.ndarray) -> np.ndarray:
@@ -96,12 +100,13 @@ def evaluate(metric, t: np.ndarray, signals: dict[str, np.ndarray]) -> np.ndarra
         return settling_time(y, t, metric.threshold)
     if k == "steady_state_error":
         return steady_state_error(y, t, metric.window)
-    if k == "energy":
-        return energy(y, t)
-    if k == "effort":
-        return effort(y, t)
+    if k == "steady_state_max":
+        return y[:, final_window(t, metric.window)].max(axis=1)
+    if k in ("energy", "effort"):
+        sel = t <= metric.until + 1e-12 if metric.until is not None else slice(None)
+        return (energy if k == "energy" else effort)(y[:, sel], t[sel])
     if k == "rmse":
-        return rmse(y)
+        return rmse(y if metric.window is None else y[:, final_window(t, metric.window)])
     if k == "final":
         return y[:, -1]
     if k == "max":

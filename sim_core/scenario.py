@@ -97,13 +97,14 @@ class Integrator(_Model):
 class Metric(_Model):
     name: str
     kind: Literal[
-        "settling_time", "steady_state_error", "overshoot", "energy", "effort", "rmse", "final", "max",
-        "euler_path_length",
+        "settling_time", "steady_state_error", "steady_state_max", "overshoot", "energy", "effort", "rmse", "final",
+        "max", "euler_path_length",
     ]
     signal: str = Field(description="recorded signal name (its norm over components is used)")
     component: Optional[int] = Field(default=None, description="use one component instead of the norm")
     threshold: Optional[NonNegFloat] = Field(default=None, description="settling threshold")
-    window: Optional[PosFloat] = Field(default=None, description="final window for steady-state error, s")
+    window: Optional[PosFloat] = Field(default=None, description="final window (steady-state kinds, rmse), s")
+    until: Optional[PosFloat] = Field(default=None, description="integrate energy/effort only up to this time, s")
     agent: Optional[int] = None
 
     @model_validator(mode="after")
@@ -134,6 +135,22 @@ class Claim(_Model):
     reason: Optional[str] = None
 
 
+class Figure(_Model):
+    """A figure of the paper, drawn by ``attlab report`` from this scenario's variants."""
+
+    id: str = Field(description="e.g. 'Fig. 5'")
+    title: str
+    signal: str
+    variants: Optional[list[str]] = Field(default=None, description="variants overlaid (default all)")
+    component: Optional[int] = Field(default=None, description="one component (default: all, or the norm)")
+    norm: bool = Field(default=False, description="plot the Euclidean norm over components")
+    cumulative_energy: bool = Field(default=False, description="plot ∫‖signal‖² dt instead")
+    path3d: bool = Field(default=False, description="3-D path of the 3-2-1 Euler angles of a quaternion signal")
+    log: bool = False
+    t_max: Optional[PosFloat] = None
+    ylabel: str = ""
+
+
 class Event(_Model):
     t: NonNegFloat
     path: str
@@ -162,6 +179,10 @@ class Scenario(_Model):
     seed: int = Field(default=0, ge=0, lt=2**63)
     divergence_limit: PosFloat = Field(default=1e8, description="any state beyond this magnitude is divergence")
     claims: list[Claim] = []
+    variants: dict[str, dict[str, Any]] = Field(
+        default={}, description="named variants of this case: dotted-path overrides of this document"
+    )
+    figures: list[Figure] = []
 
     @model_validator(mode="after")
     def _compatible(self):
@@ -203,8 +224,30 @@ def field_errors(err: ValidationError) -> list[dict[str, str]]:
 MAX_FILE_BYTES = 2_000_000
 
 
-def read_document(path: str | Path) -> dict:
-    """Read a YAML scenario file (safe loader only) into a plain dict."""
+def _deep_merge(base: dict, top: dict) -> dict:
+    out = copy.deepcopy(base)
+    for k, v in top.items():
+        out[k] = _deep_merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else copy.deepcopy(v)
+    return out
+
+
+def read_document(path: str | Path, _depth: int = 0) -> dict:
+    """Read a YAML scenario file (safe loader only) into a plain dict.
+
+    ``extends: other.yaml`` (a file beside this one) merges this document over that one:
+    mappings merge key by key, anything else replaces."""
+    doc = _read_yaml(path)
+    if "extends" in doc:
+        parent = doc.pop("extends")
+        if not isinstance(parent, str) or "/" in parent or "\\" in parent or not parent.endswith(".yaml"):
+            raise ScenarioError(f"{path}: extends: expected the name of a .yaml file in the same folder")
+        if _depth >= 4:
+            raise ScenarioError(f"{path}: extends: chain deeper than 4 files")
+        doc = _deep_merge(read_document(Path(path).parent / parent, _depth + 1), doc)
+    return doc
+
+
+def _read_yaml(path: str | Path) -> dict:
     p = Path(path)
     try:
         size = p.stat().st_size
@@ -219,6 +262,18 @@ def read_document(path: str | Path) -> dict:
     if not isinstance(doc, dict):
         raise ScenarioError(f"{path}: expected a mapping at the top level, got {type(doc).__name__}")
     return doc
+
+
+def variant_document(doc: dict, variant: str | None) -> dict:
+    """The document of one named variant (its overrides applied); ``None`` is the base."""
+    if variant is None:
+        return doc
+    variants = doc.get("variants") or {}
+    if variant not in variants:
+        raise ScenarioError(f"variants: no variant {variant!r}; known: {sorted(variants)}")
+    out = apply_overrides(doc, variants[variant])
+    out["variants"] = {}
+    return out
 
 
 def validate(doc: dict, source: str = "scenario") -> Scenario:

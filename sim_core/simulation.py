@@ -265,6 +265,10 @@ class Simulation:
             plant_new = self.plant.normalize({k[6:]: v for k, v in parts.items() if k.startswith("plant.")})
             for k, v in plant_new.items():
                 parts[f"plant.{k}"] = v
+            if self.observer is not None:
+                obs_new = self.observer.normalize({k[9:]: v for k, v in parts.items() if k.startswith("observer.")})
+                for k, v in obs_new.items():
+                    parts[f"observer.{k}"] = v
             x_new = self.layout.pack(parts, self.B)
         self._check(x_new)
         x_new[self.frozen] = self.x[self.frozen]
@@ -299,9 +303,11 @@ class Simulation:
                 _, aux = self._deriv_at_current()
         sig = dict(aux["truth"])
         for k, v in aux["est"].items():
-            sig[f"{k}_hat"] = v
             if k in aux["truth"]:
+                sig[f"{k}_hat"] = v
                 sig[f"{k}_error"] = aux["truth"][k] - v
+            else:
+                sig[k] = v
         if self.att_noise is not None and "q" in aux["meas"]:
             sig["q_measured"] = aux["meas"]["q"]
         sig["command"] = aux["command"]
@@ -313,6 +319,7 @@ class Simulation:
             qe = quat_error(sig["q"], qref)
             sig["attitude_error"] = qe
             sig["attitude_error_angle"] = quat_angle(qe)
+            sig["attitude_error_vector"] = qe[..., 1:]
             sig["euler321"] = euler321_from_quat(sig["q"])
         if "euler" in sig:
             sig["euler_error"] = sig["euler"] - self.ref["euler"]

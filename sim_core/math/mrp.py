@@ -48,3 +48,11 @@ def mrp_B(s: ArrayLike) -> NDArray[np.float64]:
     s = np.asarray(s, dtype=float)
     s2 = np.sum(s * s, -1)[..., None, None]
     return (1.0 - s2) * np.eye(3) + 2.0 * skew(s) + 2.0 * s[..., :, None] * s[..., None, :]
+
+
+def mrp_B_dot(s: ArrayLike, s_dot: ArrayLike) -> NDArray[np.float64]:
+    """Time derivative of ``B(σ)`` along ``σ̇``: ``-2 σᵀσ̇ I + 2 S(σ̇) + 2 (σ̇ σᵀ + σ σ̇ᵀ)``."""
+    s = np.asarray(s, dtype=float)
+    sd = np.asarray(s_dot, dtype=float)
+    ssd = np.sum(s * sd, -1)[..., None, None]
+    return -2.0 * ssd * np.eye(3) + 2.0 * skew(sd) + 2.0 * (sd[..., :, None] * s[..., None, :] + s[..., :, None] * sd[..., None, :])

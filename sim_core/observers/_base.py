@@ -37,3 +37,7 @@ class Observer:
 
     def derivative(self, t, states, meas, plant_input) -> dict[str, Array]:
         return {}
+
+    def normalize(self, states: dict[str, Array]) -> dict[str, Array]:
+        """Project states back onto their manifold after a step (unit quaternions)."""
+        return states

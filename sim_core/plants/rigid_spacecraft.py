@@ -132,6 +132,12 @@ class RigidSpacecraft(Plant):
         s["q"] = quat_normalize(s["q"])
         return s
 
+    def wheel_momentum(self, meas: dict) -> np.ndarray | float:
+        """``G J_w Ω`` in body axes from the (measured) wheel speeds; 0 without wheels."""
+        if not self.wheels:
+            return 0.0
+        return (self.Jw * meas["wheel_speed"]) @ self.G.T
+
     def angular_momentum(self, s: State) -> np.ndarray:
         """Total angular momentum in inertial axes, ``R(q)(J ω + G J_w Ω)``."""
         H = self._matvec(self.J, s["omega"])

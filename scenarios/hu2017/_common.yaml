@@ -1,0 +1,42 @@
+# Hu & Niu (2017), ISA Transactions: the plant, actuator, disturbance and initial conditions
+# shared by every case (seed-000 §2, §6, Tables 1-2; research notes seed-000.md §8).
+plant:
+  kind: rigid_spacecraft
+  inertia: [[20, 1.2, 0.9], [1.2, 17, 1.4], [0.9, 1.4, 15]]        # kg·m², from the paper's Ref. [23]
+  wheels:
+    kind: reaction_wheels                                          # three body-axis wheels
+    inertia: [0.0063, 0.0063, 0.0063]                              # Table 1
+    friction: {kind: stribeck, viscous: 0.0000318, coulomb: 0.004, stribeck: 0.005, stribeck_speed: 2.5}
+    initial_speed: [0, 0, 0]                                       # not given: ours
+  initial:
+    q: [0.663, -0.6, 0.4, -0.2]                                    # Table 2 (norm 0.99978, normalised)
+    omega: [0, 0, 0]
+actuators:
+  saturation: 1.0                                                  # |τ_i| <= 1 N·m
+  lag_time_constant: 0.05                                          # T_n not given: ours (research §2.4)
+disturbance:
+  terms:                                                           # d = 0.01 [sin t, cos t, sin 2t] N·m
+    - {kind: sinusoid, amplitude: [0.01, 0.01, 0.01], frequency: [1, 1, 2], phase: [0, 1.5707963267948966, 0]}
+reference: {quaternion: [1, 0, 0, 0]}
+observer: {kind: finite_time_velocity, gamma1: 1.5, gamma2: 1.2, gamma3: 1.5, theta: 6.0, alpha: 0.95, omega_hat0: [0.1, 0.1, 0.1]}
+controller: {kind: finite_time_output_feedback, k1: 1.0, k2: 15.0, kappa: 0.8666666666666667}
+controller_options:
+  pd_like: {kind: quaternion_pd, kp: 50.0, kd: 25.0}
+  ref23_standin: {kind: ref23_standin, k3: 0.1, k4: 0.1, p1: 0.6}
+# Continuous-time plant and algorithms, RK4 at 0.01 s (research §6.4: converged for h <= 0.01;
+# the paper's "sampling time 0.1 s" is run separately in sampled_0p1s.yaml).
+integrator: {method: rk4, step: 0.01, duration: 50.0, record_every: 1}
+record: [q, omega, omega_hat, omega_error, wheel_speed, torque, command, attitude_error_vector, q_tilde, euler321]
+metrics:
+  - {name: observer_5pct, kind: settling_time, signal: omega_error, threshold: 0.00866}   # 5 % of ‖ω̃(0)‖ = 0.173
+  - {name: observer_1e3, kind: settling_time, signal: omega_error, threshold: 0.001}
+  - {name: omega_settle, kind: settling_time, signal: omega, threshold: 0.001}           # "reaches stability"
+  - {name: qv_settle, kind: settling_time, signal: attitude_error_vector, threshold: 0.001}
+  - {name: steady_qv, kind: steady_state_max, signal: attitude_error_vector, window: 10.0}
+  - {name: steady_omega, kind: steady_state_max, signal: omega, window: 10.0}
+  - {name: steady_omega_error, kind: steady_state_max, signal: omega_error, window: 10.0}
+  - {name: steady_torque_rms, kind: rmse, signal: torque, window: 10.0}
+  - {name: energy, kind: energy, signal: torque}                  # E = ∫‖τ‖² dt, τ delivered
+  - {name: energy_10s, kind: energy, signal: torque, until: 10.0}
+  - {name: effort, kind: effort, signal: torque}
+  - {name: euler_path, kind: euler_path_length, signal: q}
