@@ -5,6 +5,8 @@
     attlab list
     attlab run FILE|ID [--set dotted.path=value ...] [--members N] [--seed S] [--out DIR] [--json]
     attlab schema
+    attlab verify [PAPER-or-FILE ...] [--json]
+    attlab report PAPER --out DIR
 """
 
 from __future__ import annotations
@@ -119,6 +121,56 @@ def _cmd_schema(args) -> int:
     return 0
 
 
+def _fmt(v) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        if v == float("inf"):
+            return "never"
+        return f"{v:.4g}"
+    return str(v)
+
+
+def _cmd_verify(args) -> int:
+    from sim_core.scenario import ScenarioError
+
+    from attlab.verify import row_json, verify
+
+    try:
+        rows = verify(args.refs, jobs=args.jobs)
+    except ScenarioError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps([row_json(r) for r in rows], indent=2))
+    else:
+        from rich.console import Console
+        from rich.table import Table
+
+        t = Table("case", "claim", "paper", "measured", "tolerance", "status", box=None)
+        for r in rows:
+            style = {"reproduces": "green", "FAILED": "bold red", "known-mismatch": "yellow"}[r.status]
+            rel = {"approx": "±", "less_than": "<", "greater_than": ">"}[r.relation]
+            t.add_row(r.scenario, r.claim, _fmt(r.paper), _fmt(r.measured), f"{rel} {_fmt(r.tolerance)}",
+                      f"[{style}]{r.status}[/{style}]")
+        Console(width=140).print(t)
+    return 1 if any(r.status == "FAILED" for r in rows) else 0
+
+
+def _cmd_report(args) -> int:
+    from sim_core.scenario import ScenarioError
+
+    from attlab.report import write_report
+
+    try:
+        index = write_report(args.paper, Path(args.out), jobs=args.jobs)
+    except ScenarioError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    print(f"wrote {index}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="attlab", description="Attitude Lab: attitude-control simulations")
     sub = p.add_subparsers(dest="command", required=True)
@@ -132,6 +184,16 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--json", action="store_true", help="print the summary as JSON")
     r.set_defaults(func=_cmd_run)
     sub.add_parser("schema", help="print the scenario JSON Schema").set_defaults(func=_cmd_schema)
+    v = sub.add_parser("verify", help="run the paper claims and compare with the paper")
+    v.add_argument("refs", nargs="*", metavar="PAPER-or-FILE", help="paper folder (hu2017), scenario id or file")
+    v.add_argument("--json", action="store_true")
+    v.add_argument("--jobs", type=int, default=None, help="worker processes (default: one per core)")
+    v.set_defaults(func=_cmd_verify)
+    rp = sub.add_parser("report", help="the paper's figures as PNG and an index.html with the claims")
+    rp.add_argument("paper")
+    rp.add_argument("--out", required=True)
+    rp.add_argument("--jobs", type=int, default=None)
+    rp.set_defaults(func=_cmd_report)
     return p
 
 

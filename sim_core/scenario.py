@@ -180,7 +180,9 @@ class Scenario(_Model):
     divergence_limit: PosFloat = Field(default=1e8, description="any state beyond this magnitude is divergence")
     claims: list[Claim] = []
     variants: dict[str, dict[str, Any]] = Field(
-        default={}, description="named variants of this case: dotted-path overrides of this document"
+        default={},
+        description="named variants of this case: dotted paths to values; a mapping merges into the "
+        "mapping it replaces unless it names a different component kind",
     )
     figures: list[Figure] = []
 
@@ -224,10 +226,17 @@ def field_errors(err: ValidationError) -> list[dict[str, str]]:
 MAX_FILE_BYTES = 2_000_000
 
 
+def _mergeable(a: Any, b: Any) -> bool:
+    """Two mappings merge key by key unless they are components of different kinds."""
+    if not (isinstance(a, dict) and isinstance(b, dict)):
+        return False
+    return "kind" not in b or a.get("kind") == b.get("kind")
+
+
 def _deep_merge(base: dict, top: dict) -> dict:
     out = copy.deepcopy(base)
     for k, v in top.items():
-        out[k] = _deep_merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else copy.deepcopy(v)
+        out[k] = _deep_merge(out[k], v) if _mergeable(out.get(k), v) else copy.deepcopy(v)
     return out
 
 
@@ -271,7 +280,13 @@ def variant_document(doc: dict, variant: str | None) -> dict:
     variants = doc.get("variants") or {}
     if variant not in variants:
         raise ScenarioError(f"variants: no variant {variant!r}; known: {sorted(variants)}")
-    out = apply_overrides(doc, variants[variant])
+    out = copy.deepcopy(doc)
+    for path, value in variants[variant].items():
+        try:
+            current = get_path(out, path)
+        except ScenarioError:
+            current = None
+        set_path(out, path, _deep_merge(current, value) if _mergeable(current, value) else copy.deepcopy(value))
     out["variants"] = {}
     return out
 

@@ -26,7 +26,7 @@ controller_options:
 # Continuous-time plant and algorithms, RK4 at 0.01 s (research §6.4: converged for h <= 0.01;
 # the paper's "sampling time 0.1 s" is run separately in sampled_0p1s.yaml).
 integrator: {method: rk4, step: 0.01, duration: 50.0, record_every: 1}
-record: [q, omega, omega_hat, omega_error, wheel_speed, torque, command, attitude_error_vector, q_tilde, euler321]
+record: [q, omega, omega_hat, omega_error, wheel_speed, torque, command, attitude_error_vector, euler321]
 metrics:
   - {name: observer_5pct, kind: settling_time, signal: omega_error, threshold: 0.00866}   # 5 % of ‖ω̃(0)‖ = 0.173
   - {name: observer_1e3, kind: settling_time, signal: omega_error, threshold: 0.001}

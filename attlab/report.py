@@ -1,0 +1,122 @@
+"""``attlab report PAPER --out DIR``: the paper's figures as PNG, every variant of a case
+overlaid as in the paper, and an ``index.html`` with the claims table.
+
+Figures are data in the scenario files (``figures:``); this module only draws them."""
+
+from __future__ import annotations
+
+import html
+import re
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from attlab.verify import _run, claim_files, row_json
+from sim_core.claims import evaluate
+from sim_core.math import euler321_from_quat
+from sim_core.scenario import ScenarioError, read_document, validate
+
+LABELS = {"q": ["q0", "q1", "q2", "q3"], "euler321": ["yaw", "pitch", "roll"]}
+
+
+def _slug(s: str) -> str:
+    return re.sub(r"[^A-Za-z0-9]+", "_", s).strip("_").lower()
+
+
+def _draw(fig_spec, results: dict, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = fig_spec.variants or list(results)
+    colors = ["tab:red", "tab:blue", "tab:green", "tab:purple", "tab:orange"]
+    if fig_spec.path3d:
+        fig = plt.figure(figsize=(6.4, 5.2))
+        ax = fig.add_subplot(projection="3d")
+        for c, n in zip(colors, names):
+            e = np.degrees(np.unwrap(euler321_from_quat(results[n].signals[fig_spec.signal][0]), axis=0))
+            ax.plot(e[:, 2], e[:, 1], e[:, 0], color=c, label=n)
+        ax.set_xlabel("roll (deg)")
+        ax.set_ylabel("pitch (deg)")
+        ax.set_zlabel("yaw (deg)")
+        ax.legend()
+    else:
+        first = results[names[0]].signals[fig_spec.signal][0]
+        comps = 1 if (fig_spec.norm or fig_spec.cumulative_energy or first.ndim == 1 or fig_spec.component is not None) else first.shape[-1]
+        fig, axes = plt.subplots(comps, 1, figsize=(6.4, 1.2 + 1.6 * comps), sharex=True, squeeze=False)
+        for c, n in zip(colors, names):
+            res = results[n]
+            t, x = res.t, res.signals[fig_spec.signal][0]
+            sel = t <= (fig_spec.t_max or t[-1]) + 1e-12
+            if fig_spec.cumulative_energy:
+                y = np.linalg.norm(x, axis=-1) ** 2
+                series = [np.concatenate([[0.0], np.cumsum(0.5 * (y[1:] + y[:-1]) * np.diff(t))])]
+            elif fig_spec.norm:
+                series = [np.linalg.norm(x, axis=-1) if x.ndim > 1 else np.abs(x)]
+            elif fig_spec.component is not None:
+                series = [x[:, fig_spec.component]]
+            else:
+                series = [x] if x.ndim == 1 else [x[:, i] for i in range(x.shape[-1])]
+            for i, s in enumerate(series):
+                ax = axes[i, 0]
+                ax.plot(t[sel], s[sel], color=c, lw=1.1, label=n if i == 0 else None)
+                if fig_spec.log:
+                    ax.set_yscale("log")
+                lab = LABELS.get(fig_spec.signal, [f"{fig_spec.signal}[{j}]" for j in range(len(series))])
+                ax.set_ylabel(fig_spec.ylabel if len(series) == 1 else lab[i] if i < len(lab) else str(i))
+                ax.grid(alpha=0.3)
+        if len(names) > 1:
+            axes[0, 0].legend(fontsize=8)
+        axes[-1, 0].set_xlabel("t (s)")
+    fig.suptitle(f"{fig_spec.id}: {fig_spec.title}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def write_report(paper: str, out: Path, jobs: int | None = None) -> Path:
+    files = claim_files([paper])
+    if not files:
+        raise ScenarioError(f"{paper}: no scenarios with claims")
+    out.mkdir(parents=True, exist_ok=True)
+    tasks = []
+    docs = {}
+    for p in files:
+        doc = read_document(p)
+        sc = validate(doc, str(p))
+        docs[str(p)] = (doc, sc)
+        tasks += [(p, v) for v in (list(sc.variants) or [None])]
+    results: dict[str, dict] = {str(p): {} for p in files}
+    with ProcessPoolExecutor(max_workers=max(1, min(jobs or 2, len(tasks)))) as pool:
+        for path, variant, res in pool.map(_run, tasks):
+            results[path][variant] = res
+    parts = [f"<!doctype html><meta charset='utf-8'><title>{html.escape(paper)} reproduction</title>",
+             "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}td,th{padding:2px 8px;border-bottom:1px solid #ddd}"
+             ".reproduces{color:#080}.FAILED{color:#c00;font-weight:bold}.known-mismatch{color:#a60}img{max-width:48%}</style>",
+             f"<h1>{html.escape(paper)}: reproduction report</h1>"]
+    for p in files:
+        doc, sc = docs[str(p)]
+        res = results[str(p)]
+        rows, _ = evaluate(doc, str(p), res)
+        parts.append(f"<h2>{html.escape(sc.name)}</h2><p>{html.escape(sc.description)}</p>")
+        parts.append("<table><tr><th>claim</th><th>paper says</th><th>paper</th><th>measured</th><th>relation</th>"
+                     "<th>status</th><th>reason</th></tr>")
+        for r in rows:
+            d = row_json(r)
+            meas = d.get("measured_text") or ("-" if d["measured"] is None else f"{d['measured']:.4g}")
+            parts.append(
+                f"<tr><td>{html.escape(r.claim)}</td><td>{html.escape(r.quote)}</td><td>{'-' if r.paper is None else r.paper}</td>"
+                f"<td>{meas}</td><td>{html.escape(r.relation)} {r.tolerance:g}</td><td class='{r.status}'>{r.status}</td>"
+                f"<td>{html.escape(r.reason or '')}</td></tr>")
+        parts.append("</table>")
+        for f in sc.figures:
+            key = list(res)[0] if None in res else None
+            fres = res if key is None else {"run": res[None]}
+            name = f"{_slug(sc.name)}_{_slug(f.id)}.png"
+            _draw(f, fres, out / name)
+            parts.append(f"<img src='{name}' alt='{html.escape(f.id)}'>")
+    index = out / "index.html"
+    index.write_text("\n".join(parts))
+    return index
