@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from attlab.catalog import entries
-from sim_core.scenario import read_document, validate
+from sim_core.scenario import read_document, validate, variant_document
 from sim_core.simulation import Simulation
 
 
@@ -12,7 +12,10 @@ def test_every_bundled_scenario_validates():
     ids = [e.id for e in entries()]
     assert len(ids) >= 5
     for e in entries():
-        validate(read_document(e.path), str(e.path))
+        doc = read_document(e.path)
+        sc = validate(doc, str(e.path))
+        for v in sc.variants:
+            validate(variant_document(doc, v), f"{e.path} [{v}]")
 
 
 @pytest.mark.parametrize("sid, metric, bound", [
