@@ -7,6 +7,8 @@
     attlab schema
     attlab verify [PAPER-or-FILE ...] [--json]
     attlab report PAPER --out DIR
+    attlab serve [--host 127.0.0.1] [--port 8000] [--data DIR] [--workers N] [--dask ADDRESS]
+    attlab submit FILE [--server URL] [--members N] [--set ...] [--out DIR]
 """
 
 from __future__ import annotations
@@ -171,6 +173,66 @@ def _cmd_report(args) -> int:
     return 0
 
 
+def _cmd_serve(args) -> int:
+    import uvicorn
+
+    from server.app import create_app
+    from server.config import ServerConfig
+
+    cfg = dict(data_dir=Path(args.data), dask_address=args.dask, max_attempts=args.max_attempts)
+    if args.workers:
+        cfg["workers"] = args.workers
+    if args.chunk_members:
+        cfg["chunk_members"] = args.chunk_members
+    try:
+        app = create_app(ServerConfig(**cfg))
+    except OSError as e:
+        print(f"error: data directory {args.data}: {e.strerror or e}", file=sys.stderr)
+        return 2
+    print(f"Attitude Lab on http://{args.host}:{args.port}/  (API docs at /docs, data in {args.data})", flush=True)
+    uvicorn.run(app, host=args.host, port=args.port, log_level=args.log_level)
+    return 0
+
+
+def _cmd_submit(args) -> int:
+    from sim_core.scenario import ScenarioError, parse_override, read_document
+
+    from server.client import LabClient, LabError
+
+    try:
+        path = catalog.resolve(args.file)
+        doc = read_document(path)
+        overrides = dict(parse_override(s) for s in args.set or [])
+    except ScenarioError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    lab = LabClient(args.server)
+    try:
+        job = lab.submit(doc, members=args.members, seed=args.seed, overrides=overrides)
+    except LabError as e:
+        detail = e.detail if isinstance(e.detail, str) else "; ".join(f"{d['path']}: {d['message']}" for d in e.detail)
+        print(f"error: {path}: {detail}", file=sys.stderr)
+        return 2
+    except Exception as e:
+        print(f"error: cannot reach {args.server}: {e}", file=sys.stderr)
+        return 2
+    from rich.progress import Progress
+
+    status = "queued"
+    with Progress(transient=True) as bar:
+        task = bar.add_task(f"job {job}", total=1.0)
+        for ev in lab.events(job):
+            bar.update(task, completed=ev["progress"], description=f"job {job} {ev['status']}")
+            status = ev["status"]
+    info = lab.job(job)
+    if info["status"] not in ("done", "diverged"):
+        print(f"job {job} {info['status']}: {info['error']}", file=sys.stderr)
+        return 1
+    files = lab.download(job, args.out) if args.out else {}
+    print(json.dumps({"job": job, "status": info["status"], "files": files}))
+    return 0 if status == "done" else 3
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="attlab", description="Attitude Lab: attitude-control simulations")
     sub = p.add_subparsers(dest="command", required=True)
@@ -189,6 +251,24 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--json", action="store_true")
     v.add_argument("--jobs", type=int, default=None, help="worker processes (default: one per core)")
     v.set_defaults(func=_cmd_verify)
+    sv = sub.add_parser("serve", help="start the lab server (REST API, batch jobs, share links)")
+    sv.add_argument("--host", default="127.0.0.1")
+    sv.add_argument("--port", type=int, default=8000)
+    sv.add_argument("--data", default="lab-data", help="SQLite file and results go here")
+    sv.add_argument("--workers", type=int, default=None, help="local worker processes (default: one per core)")
+    sv.add_argument("--dask", default=None, metavar="ADDRESS", help="send chunks to this Dask scheduler instead")
+    sv.add_argument("--chunk-members", type=int, default=None, help="members per chunk at most (default 2000)")
+    sv.add_argument("--max-attempts", type=int, default=2, help="runs of a chunk whose worker died (2: retry once)")
+    sv.add_argument("--log-level", default="warning")
+    sv.set_defaults(func=_cmd_serve)
+    sb = sub.add_parser("submit", help="submit a scenario to a lab server and download its results")
+    sb.add_argument("file")
+    sb.add_argument("--server", default="http://127.0.0.1:8000")
+    sb.add_argument("--members", type=int, default=1)
+    sb.add_argument("--seed", type=int, default=None)
+    sb.add_argument("--set", action="append", metavar="PATH=VALUE")
+    sb.add_argument("--out", default=None)
+    sb.set_defaults(func=_cmd_submit)
     rp = sub.add_parser("report", help="the paper's figures as PNG and an index.html with the claims")
     rp.add_argument("paper")
     rp.add_argument("--out", required=True)

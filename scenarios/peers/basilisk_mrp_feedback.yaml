@@ -20,7 +20,7 @@ integrator:
   control_period: 0.01
 record: [q, omega, torque, attitude_error_angle]
 metrics:
-  - {name: settling_time, kind: settling_time, signal: attitude_error_angle, threshold: 0.01}
+  - {name: settling_time, kind: settling_time, signal: attitude_error_angle, threshold: 0.2}
   - {name: energy, kind: energy, signal: torque}
 dispersions:
   - {path: plant.initial.q, distribution: rotation, std: 20.0}

@@ -1,0 +1,73 @@
+"""What a worker process (or a Dask worker) runs: one chunk of a job, i.e. members
+``member_offset .. member_offset + members - 1`` of one sweep point, returned as NPZ bytes.
+
+A chunk's numbers depend only on (document, sweep point, seed, member indices), never on how
+the job was split, because each member draws from its own seeded streams. Any error in the
+scenario becomes an error message, not a crash."""
+
+from __future__ import annotations
+
+import io
+import json
+import traceback
+from typing import Any, Callable
+
+import numpy as np
+
+from sim_core.scenario import ScenarioError, apply_overrides
+from sim_core.simulation import Simulation
+
+
+def default_record(sim: Simulation) -> list[str]:
+    names = list(sim.plant.state_shapes())
+    names += list(sim.plant.control_signals(np.zeros((1,) + sim.plant.input_shape)))
+    names += ["actuator_output"]
+    if "q" in names:
+        names += ["attitude_error_angle"]
+    return list(dict.fromkeys(names))
+
+
+def run_chunk(spec: dict[str, Any], progress: Callable[[float], None] | None = None) -> bytes:
+    doc = apply_overrides(spec["doc"], spec["point"]) if spec["point"] else spec["doc"]
+    sim = Simulation.from_document(doc, members=spec["members"], seed=spec["seed"],
+                                   member_offset=spec["member_offset"], disperse=spec["disperse"])
+    record = spec.get("record") or sim.scenario.record or default_record(sim)
+    res = sim.run(progress=progress, record=record)
+    buf = io.BytesIO()
+    arrays = {"t": res.t}
+    arrays.update({f"signal__{k}": v for k, v in res.signals.items()})
+    arrays.update({f"metric__{k}": v for k, v in res.metrics.items()})
+    meta = {"members": [m.__dict__ for m in res.members], "events": [list(e) for e in res.events],
+            "scenario": res.scenario, "steps": res.steps, "wall_time": res.wall_time}
+    arrays["meta"] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
+    np.savez(buf, **arrays)
+    return buf.getvalue()
+
+
+def process_entry(spec: dict[str, Any], out_path: str, conn) -> None:
+    """Entry point of a local worker process: progress and the outcome go through ``conn``,
+    the result bytes to ``out_path`` (written whole, then renamed)."""
+    import os
+
+    last = [0.0]
+
+    def progress(f: float) -> None:
+        if f - last[0] >= 0.01 or f >= 1.0:
+            last[0] = f
+            conn.send(("progress", f))
+
+    try:
+        data = run_chunk(spec, progress)
+        tmp = out_path + ".tmp"
+        with open(tmp, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, out_path)
+        conn.send(("done", None))
+    except ScenarioError as e:
+        conn.send(("error", str(e)))
+    except Exception as e:  # a bad scenario must fail its job, not the worker pool
+        conn.send(("error", f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=3)}"))
+    finally:
+        conn.close()
