@@ -176,8 +176,8 @@ def _cmd_report(args) -> int:
 def _cmd_serve(args) -> int:
     import uvicorn
 
-    from server.app import create_app
     from server.config import ServerConfig
+    from web.app import create_lab_app
 
     cfg = dict(data_dir=Path(args.data), dask_address=args.dask, max_attempts=args.max_attempts)
     if args.workers:
@@ -185,7 +185,8 @@ def _cmd_serve(args) -> int:
     if args.chunk_members:
         cfg["chunk_members"] = args.chunk_members
     try:
-        app = create_app(ServerConfig(**cfg))
+        app = create_lab_app(ServerConfig(**cfg), host=args.host, max_sessions=args.max_sessions,
+                             idle_timeout=args.idle_timeout)
     except OSError as e:
         print(f"error: data directory {args.data}: {e.strerror or e}", file=sys.stderr)
         return 2
@@ -259,6 +260,8 @@ def build_parser() -> argparse.ArgumentParser:
     sv.add_argument("--dask", default=None, metavar="ADDRESS", help="send chunks to this Dask scheduler instead")
     sv.add_argument("--chunk-members", type=int, default=None, help="members per chunk at most (default 2000)")
     sv.add_argument("--max-attempts", type=int, default=2, help="runs of a chunk whose worker died (2: retry once)")
+    sv.add_argument("--max-sessions", type=int, default=40, help="live sessions at once")
+    sv.add_argument("--idle-timeout", type=float, default=120.0, help="seconds before an unwatched live session is closed")
     sv.add_argument("--log-level", default="warning")
     sv.set_defaults(func=_cmd_serve)
     sb = sub.add_parser("submit", help="submit a scenario to a lab server and download its results")

@@ -12,11 +12,13 @@ from fastapi.responses import JSONResponse
 from server.config import ServerConfig
 from server.job_manager import JobManager
 from server.job_request import RequestError
-from server.routers import jobs, pages, scenarios, share
+from server.routers import jobs, scenarios, share
 from server.storage import Storage
 
 
-def create_app(config: ServerConfig | None = None) -> FastAPI:
+def create_app(config: ServerConfig | None = None, on_startup=(), on_shutdown=()) -> FastAPI:
+    """The REST app. ``on_startup``/``on_shutdown`` callables (given the app) let a front end
+    (the live lab in ``web/``) add its own services without this package importing it."""
     config = config or ServerConfig()
     storage = Storage(config.db_path, config.jobs_dir)
 
@@ -25,9 +27,13 @@ def create_app(config: ServerConfig | None = None) -> FastAPI:
         manager = JobManager(storage, config)
         manager.start()
         app.state.manager = manager
+        for fn in on_startup:
+            fn(app)
         try:
             yield
         finally:
+            for fn in on_shutdown:
+                fn(app)
             manager.stop()
             storage.close()
 
@@ -57,5 +63,4 @@ def create_app(config: ServerConfig | None = None) -> FastAPI:
     app.include_router(scenarios.router)
     app.include_router(jobs.router)
     app.include_router(share.router)
-    app.include_router(pages.router)
     return app

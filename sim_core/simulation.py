@@ -240,6 +240,7 @@ class Simulation:
             for k, v in c.derivative(t, meas, self.ref, ctrl_s[name], delivered).items():
                 parts[f"controller.{name}.{k}"] = v
         aux = {"truth": truth, "meas": meas, "est": est, "command": u_cmd, "delivered": delivered,
+               "before_faults": lag if lag is not None else demand,
                "u_plant": u_plant, "disturbance": d}
         return self.layout.pack(parts, self.B), aux
 
@@ -312,6 +313,7 @@ class Simulation:
             sig["q_measured"] = aux["meas"]["q"]
         sig["command"] = aux["command"]
         sig["actuator_output"] = aux["delivered"]
+        sig["actuator_before_faults"] = aux["before_faults"]
         sig.update(self.plant.control_signals(aux["u_plant"]))
         sig["disturbance"] = aux["disturbance"]
         if "q" in sig:

@@ -17,7 +17,7 @@ controller_options:
   basilisk_mrp: {kind: mrp_feedback, K: 5.0, P: 15.0}
 actuators: {saturation: 1.0, lag_time_constant: 0.05}
 faults:
-  - {name: wheel_x_weak, kind: loss_of_effectiveness, channels: [0], value: 0.5, onset: 10.0, enabled: false}
+  - {name: wheel_x_weak, kind: loss_of_effectiveness, channels: [0], value: 0.5, onset: 0.0, enabled: false}
 sensors:
   attitude_noise: {model: rotation, half_angle_deg: 0.05, period: 0.1, enabled: false}
 disturbance:

@@ -1,66 +1,8 @@
-"""A real lab server: `attlab serve` in its own process group on a free loopback port."""
+"""A real lab server per test (`attlab serve` on a free loopback port)."""
 
-import os
-import signal
-import socket
-import subprocess
-import sys
-import time
-from pathlib import Path
-
-import httpx
 import pytest
 
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-class LabServer:
-    def __init__(self, data: Path, *args: str):
-        self.data = data
-        self.args = list(args)
-        self.port = free_port()
-        self.url = f"http://127.0.0.1:{self.port}"
-        self.proc = None
-
-    def start(self) -> "LabServer":
-        self.proc = subprocess.Popen(
-            [sys.executable, "-m", "attlab.cli", "serve", "--port", str(self.port), "--data", str(self.data), *self.args],
-            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
-        end = time.monotonic() + 30
-        while time.monotonic() < end:
-            if self.proc.poll() is not None:
-                raise RuntimeError(f"server exited: {self.proc.stdout.read().decode()}")
-            try:
-                if httpx.get(self.url + "/api/scenarios", timeout=1).status_code == 200:
-                    return self
-            except httpx.HTTPError:
-                time.sleep(0.1)
-        raise RuntimeError("server did not start")
-
-    def kill(self) -> None:
-        """SIGKILL the server and every process it started (its workers)."""
-        try:
-            os.killpg(self.proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-        self.proc.wait(timeout=10)
-
-    def stop(self) -> None:
-        if self.proc and self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGINT)
-            try:
-                self.proc.wait(timeout=15)
-            except subprocess.TimeoutExpired:
-                pass
-        if self.proc:
-            try:
-                os.killpg(self.proc.pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
+from tests.helpers import LabServer
 
 
 @pytest.fixture
@@ -75,7 +17,3 @@ def lab_server(tmp_path):
     yield start
     for s in servers:
         s.stop()
-
-
-def wait(client, job_id, timeout=120):
-    return client.wait(job_id, timeout=timeout)

@@ -1,0 +1,144 @@
+"""The live lab in a real browser: gallery, rendering of every plant kind, the control
+panel's fault and controller switches, share links that reproduce a run, presenter view."""
+
+import io
+import json
+import time
+
+import httpx
+import numpy as np
+import pytest
+
+from attlab.catalog import entries
+from sim_core.math import mrp_from_quat
+from tests.e2e.conftest import ARTIFACTS
+
+VIEW_TIMEOUT = 60_000  # ms: the Viser client compiles its shaders in software
+
+
+def state(lab, sid):
+    return httpx.get(f"{lab.url}/api/live/{sid}").json()
+
+
+def wait_for(fn, timeout=30.0, what="condition"):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        v = fn()
+        if v:
+            return v
+        time.sleep(0.2)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+def command(lab, sid, token, **cmd):
+    r = httpx.post(f"{lab.url}/api/live/{sid}/command", params={"token": token}, json=cmd, timeout=30)
+    assert r.status_code == 200, r.text
+    return r.json()
+
+
+def open_live(page, lab, scenario):
+    page.goto(f"{lab.url}/live/new?scenario={scenario}")
+    sid, token = page.url.split("/live/")[1].split("?token=")
+    frame = page.frame_locator("#viewer")
+    frame.locator("canvas").first.wait_for(timeout=VIEW_TIMEOUT)
+    return sid, token, frame
+
+
+def test_gallery_lists_every_scenario(page, lab):
+    page.goto(lab.url + "/")
+    ids = page.locator(".scenario").evaluate_all("els => els.map(e => e.dataset.id)")
+    assert sorted(ids) == sorted(e.id for e in entries())
+    assert page.locator("a.open").count() == len(ids)
+    assert page.locator("a[href='/reports/hu2017/index.html']").count() >= 1
+
+
+@pytest.mark.parametrize("scenario, kind", [
+    ("demos/spacecraft_slew", "spacecraft"),
+    ("demos/formation_sync", "formation"),
+    ("demos/chaser_approach", "chaser_target"),
+    ("demos/quadrotor_step", "quadrotor"),
+])
+def test_live_scenario_renders(page, lab, scenario, kind):
+    from PIL import Image
+
+    sid, token, frame = open_live(page, lab, scenario)
+    frame.get_by_text("Play / pause").wait_for(timeout=VIEW_TIMEOUT)
+    wait_for(lambda: state(lab, sid)["t"] > 0.2, what="the simulation to run")
+    time.sleep(1.5)
+    png = frame.locator("canvas").first.screenshot()
+    ARTIFACTS.mkdir(exist_ok=True)
+    (ARTIFACTS / f"{kind}.png").write_bytes(png)
+    page.screenshot(path=str(ARTIFACTS / f"{kind}_page.png"))
+    img = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=float)
+    assert img.std() > 10.0  # not blank
+    assert len(np.unique(img.reshape(-1, 3), axis=0)) > 50
+    httpx.delete(f"{lab.url}/api/live/{sid}", params={"token": token})
+
+
+def test_panel_fault_controller_share_and_presenter(page, browser, lab):
+    sid, token, frame = open_live(page, lab, "demos/spacecraft_slew")
+    fault = frame.get_by_label("wheel_x_weak (loss_of_effectiveness)")
+    fault.wait_for(timeout=VIEW_TIMEOUT)
+    s0 = state(lab, "" + sid)["signals"]
+    assert s0["actuator_output"][0] == pytest.approx(s0["actuator_before_faults"][0])
+
+    # toggling the fault in the panel: an event in the timeline, and the torque halves
+    fault.check()
+    ev = wait_for(lambda: [e for e in state(lab, sid)["events"] if e["path"] == "faults.wheel_x_weak.enabled"],
+                  what="the fault event")
+    assert ev[0]["value"] is True
+    page.locator("#timeline li.event").first.wait_for(timeout=10_000)
+    assert "faults.wheel_x_weak.enabled" in page.locator("#timeline").inner_text()
+    time.sleep(0.5)
+    sig = state(lab, sid)["signals"]
+    assert abs(sig["actuator_before_faults"][0]) > 1e-4
+    assert sig["actuator_output"][0] == pytest.approx(0.5 * sig["actuator_before_faults"][0], rel=1e-9)
+    assert sig["actuator_output"][1] == pytest.approx(sig["actuator_before_faults"][1], rel=1e-9)
+
+    # switching the controller mid-run: the MRP law is now the one commanding
+    frame.get_by_label("Controller", exact=True).click()
+    frame.get_by_role("option", name="basilisk_mrp").click()
+    wait_for(lambda: state(lab, sid)["switches"].get("controller") == "basilisk_mrp", what="the controller switch")
+    command(lab, sid, token, cmd="pause")
+    st = state(lab, sid)
+    time.sleep(0.3)
+    st = state(lab, sid)
+    sig = st["signals"]
+    sigma = mrp_from_quat(np.asarray(sig["q"]))
+    np.testing.assert_allclose(sig["command"], -5.0 * sigma - 15.0 * np.asarray(sig["omega"]), atol=1e-9)
+
+    # run to the end fast, share, and open the share link in a new page
+    command(lab, sid, token, cmd="speed", value=100)
+    command(lab, sid, token, cmd="play")
+    final = wait_for(lambda: (lambda s: s if s["status"] == "finished" else None)(state(lab, sid)), timeout=60,
+                     what="the run to finish")
+    page.locator("#share-btn").click()
+    url = wait_for(lambda: page.locator("#share-url").inner_text().strip(), what="the share url")
+    assert "/s/" in url
+    other = browser.new_page(viewport={"width": 1400, "height": 850})
+    other.goto(url)
+    sid2, token2 = other.url.split("/live/")[1].split("?token=")
+    assert sid2 != sid
+    command(lab, sid2, token2, cmd="speed", value=100)
+    replay = wait_for(lambda: (lambda s: s if s["status"] == "finished" else None)(state(lab, sid2)), timeout=60,
+                      what="the replay to finish")
+    assert [(e["t"], e["path"], e["value"]) for e in replay["events"]] == \
+           [(e["t"], e["path"], e["value"]) for e in final["events"]]
+    assert replay["t"] == final["t"]
+    np.testing.assert_array_equal(replay["signals"]["q"], final["signals"]["q"])
+    np.testing.assert_array_equal(replay["signals"]["wheel_speed"], final["signals"]["wheel_speed"])
+    other.close()
+
+    # the presenter view watches but cannot change the session
+    viewer = browser.new_page(viewport={"width": 1400, "height": 850})
+    viewer.goto(f"{lab.url}/live/{sid}/view")
+    vf = viewer.frame_locator("#viewer")
+    vf.get_by_text("presenter view: watching only").wait_for(timeout=VIEW_TIMEOUT)
+    assert vf.get_by_label("Controller", exact=True).count() == 0
+    assert vf.get_by_text("Play / pause").count() == 0
+    assert viewer.locator("#share-btn").count() == 0
+    r = httpx.post(f"{lab.url}/api/live/{sid}/command", json={"cmd": "reset"})
+    assert r.status_code == 403
+    viewer.screenshot(path=str(ARTIFACTS / "presenter_page.png"))
+    viewer.close()
+    assert state(lab, sid)["t"] == final["t"]  # nothing changed it

@@ -1,0 +1,26 @@
+"""The whole lab: the server's REST app plus the live 3-D lab (pages, sessions, WebSocket)."""
+
+from __future__ import annotations
+
+from fastapi import FastAPI
+
+from server.app import create_app
+from server.config import ServerConfig
+from web import routes
+from web.session_manager import SessionManager
+
+
+def create_lab_app(config: ServerConfig | None = None, host: str = "127.0.0.1", max_sessions: int = 40,
+                   idle_timeout: float = 120.0) -> FastAPI:
+    holder: dict = {}
+
+    def start(app: FastAPI) -> None:
+        holder["live"] = app.state.live = SessionManager(host=host, max_sessions=max_sessions, idle_timeout=idle_timeout)
+
+    def stop(app: FastAPI) -> None:
+        if "live" in holder:
+            holder["live"].shutdown()
+
+    app = create_app(config, on_startup=[start], on_shutdown=[stop])
+    app.include_router(routes.router)
+    return app

@@ -1,0 +1,99 @@
+"""The control panel (Viser GUI) of a live session: run controls, controller and observer
+choice, gains, faults, noise, disturbance and graph links. Every change goes through the
+session's command handler, so panel and WebSocket API act the same and every change is an
+event in the timeline."""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+SPEEDS = ["0.1", "0.25", "0.5", "1", "2", "5", "10", "25", "50", "100"]
+
+
+class ControlPanel:
+    def __init__(self, gui, sim, command: Callable[[dict], dict]):
+        self.gui, self.sim, self.command = gui, sim, command
+        self.handles: dict[str, Any] = {}
+        self._syncing = False
+        self._build()
+
+    def _on(self, handle, fn):
+        @handle.on_update
+        def _(_event) -> None:
+            if not self._syncing:
+                fn(handle.value)
+
+        return handle
+
+    def _set(self, path: str):
+        return lambda v: self.command({"cmd": "set", "path": path, "value": v})
+
+    def _build(self) -> None:
+        gui, sim = self.gui, self.sim
+        sw = sim.switches()
+        with gui.add_folder("Run"):
+            self.play = gui.add_button("Play / pause")
+            self.play.on_click(lambda _: self.command({"cmd": "toggle"}))
+            gui.add_button("Step").on_click(lambda _: self.command({"cmd": "step", "n": 1}))
+            gui.add_button("Reset").on_click(lambda _: self.command({"cmd": "reset"}))
+            self.speed = self._on(gui.add_dropdown("Speed (x real time)", SPEEDS, initial_value="1"),
+                                  lambda v: self.command({"cmd": "speed", "value": float(v)}))
+        with gui.add_folder("Controller"):
+            names = list(sim.controllers)
+            self.handles["controller"] = self._on(gui.add_dropdown("Controller", names, initial_value=sw["controller"]),
+                                                  self._set("controller"))
+            if sim.observer is not None:
+                self.handles["observer"] = self._on(gui.add_checkbox(f"Observer ({sim.observer.kind})", sw["observer"]),
+                                                    self._set("observer"))
+            for path, v in sw.items():
+                if (path.startswith("controller.") or path.startswith("controller_options.")) and isinstance(v, float):
+                    hi = max(1.0, abs(v) * 4.0)
+                    self.handles[path] = self._on(
+                        gui.add_slider(path.replace("controller_options.", "").replace("controller.", "main."),
+                                       0.0, hi, hi / 200.0, v), self._set(path))
+        if sim.faults.names:
+            with gui.add_folder("Faults"):
+                for i, name in enumerate(sim.faults.names):
+                    p = f"faults.{name}"
+                    self.handles[p + ".enabled"] = self._on(
+                        gui.add_checkbox(f"{name} ({sim.faults.kind[i]})", sw[p + ".enabled"]), self._set(p + ".enabled"))
+                    vals = sw[p + ".value"]
+                    if sim.faults.kind[i] != "outage" and vals:
+                        lo, hi = (0.0, 1.0) if sim.faults.kind[i] == "loss_of_effectiveness" else (-2.0, 2.0)
+                        self.handles[p + ".value"] = self._on(
+                            gui.add_slider(f"{name} value", lo, hi, 0.01, float(vals[0])), self._set(p + ".value"))
+        with gui.add_folder("Noise and disturbance"):
+            for path in ("sensors.attitude_noise.enabled", "sensors.rate_gyro.enabled", "disturbance.enabled"):
+                if path in sw:
+                    self.handles[path] = self._on(gui.add_checkbox(path.split(".")[-2].replace("_", " "), sw[path]),
+                                                  self._set(path))
+            if "sensors.attitude_noise.half_angle_deg" in sw:
+                p = "sensors.attitude_noise.half_angle_deg"
+                self.handles[p] = self._on(gui.add_slider("noise half-angle (deg)", 0.0, 1.0, 0.01, sw[p]), self._set(p))
+        graph = [p for p in sw if p.startswith("graph.")]
+        if graph:
+            with gui.add_folder("Graph links"):
+                for p in graph:
+                    label = p.replace("graph.edge.", "link ").replace("graph.reference_access.", "sees reference: SC")
+                    self.handles[p] = self._on(gui.add_checkbox(label, bool(sw[p])),
+                                               lambda v, p=p: self.command({"cmd": "set", "path": p,
+                                                                            "value": (1.0 if v else 0.0) if "edge" in p else v}))
+        self.share = gui.add_markdown("")
+
+    def sync(self) -> None:
+        """Show the simulation's current switch values (after WebSocket commands or a reset)."""
+        sw = self.sim.switches()
+        self._syncing = True
+        try:
+            for path, h in self.handles.items():
+                if path not in sw:
+                    continue
+                v = sw[path]
+                if path.endswith(".value") and isinstance(v, list):
+                    v = float(v[0]) if v else 0.0
+                if path.startswith("graph.edge."):
+                    v = bool(v)
+                if h.value != v:
+                    h.value = v
+        finally:
+            self._syncing = False

@@ -1,0 +1,40 @@
+"""Quadrotor scene: the body, four rotors whose size follows their thrust (red when faulty),
+and the ±36° roll/pitch constraint bounds of seed-001 as lines."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from web.scenes._base import BODY, GREY, RED, SceneView, faulty_channels
+
+S = 4.0  # display scale: arms of 0.225 m are drawn 0.9 m long
+ARMS = np.array([[1, 0, 0], [0, 1, 0], [-1, 0, 0], [0, -1, 0]], float)  # plus configuration, motors 1-4
+
+
+class QuadrotorScene(SceneView):
+    def build(self) -> None:
+        sc = self.server.scene
+        sc.add_grid("/grid", width=4, height=4, position=(0, 0, -1))
+        self.body = sc.add_frame("/quad", axes_length=0.8, axes_radius=0.02)
+        l = S * (self.sim.plant.M[0, 1] if self.sim.plant.M is not None else 0.225)
+        sc.add_box("/quad/arm_x", color=BODY, dimensions=(2 * l, 0.06, 0.04))
+        sc.add_box("/quad/arm_y", color=BODY, dimensions=(0.06, 2 * l, 0.04))
+        self.rotors = [sc.add_cylinder(f"/quad/rotor{i + 1}", radius=0.22, height=0.02, color=GREY,
+                                       position=tuple(l * a + [0, 0, 0.05])) for i, a in enumerate(ARMS)]
+        c = np.radians(36.0)
+        pts = []
+        for ang in (c, -c):
+            pts.append([[0, 0, 0], [1.2 * np.sin(ang), 0, 1.2 * np.cos(ang)]])
+            pts.append([[0, 0, 0], [0, 1.2 * np.sin(ang), 1.2 * np.cos(ang)]])
+        sc.add_line_segments("/bounds", np.asarray(pts, np.float32), colors=(230, 120, 40), thickness=0.015)
+        sc.add_label("/bounds/label", "±36° roll/pitch bounds", position=(0, 0, 1.3))
+
+    def update(self, sig: dict, dt_sim: float) -> None:
+        self.body.wxyz = tuple(sig["q"][0])
+        if "rotor_thrust" in sig:
+            F = sig["rotor_thrust"][0]
+            ref = max(1e-6, float(np.abs(F).max()))
+            bad = faulty_channels(self.sim, self.sim.t)
+            for i, r in enumerate(self.rotors):
+                r.scale = (0.4 + 0.6 * abs(F[i]) / ref, 0.4 + 0.6 * abs(F[i]) / ref, 1.0)
+                r.color = RED if i in bad else GREY

@@ -1,0 +1,46 @@
+"""Spacecraft scene: the body with its axes, the reference attitude as a ghost, reaction
+wheels spinning at (a visible fraction of) their speed, faulty actuators in red."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sim_core.math import quat_from_rotvec, quat_multiply
+from web.scenes._base import BODY, GREY, RED, SceneView, align_z, faulty_channels
+
+DIMS = (1.2, 1.0, 0.8)
+
+
+class SpacecraftScene(SceneView):
+    def build(self) -> None:
+        sc = self.server.scene
+        sc.add_grid("/grid", width=6, height=6, position=(0, 0, -1.5))
+        self.ref = sc.add_box("/reference", color=GREY, dimensions=DIMS, opacity=0.25,
+                              wxyz=tuple(self.sim.ref["q"][0]))
+        self.body = sc.add_frame("/sc", axes_length=1.0, axes_radius=0.02)
+        sc.add_box("/sc/hull", color=BODY, dimensions=DIMS, opacity=0.85)
+        self.wheels = []
+        self.spin = np.zeros(0)
+        if self.sim.plant.wheels:
+            G = self.sim.plant.G
+            self.spin = np.zeros(G.shape[1])
+            for i in range(G.shape[1]):
+                axis = G[:, i]
+                pos = tuple(0.75 * axis * np.array(DIMS) / max(DIMS) + 0.0)
+                base = align_z(axis)
+                node = sc.add_frame(f"/sc/wheel{i}", show_axes=False, position=pos, wxyz=tuple(base))
+                disc = sc.add_cylinder(f"/sc/wheel{i}/disc", radius=0.18, height=0.06, color=(60, 60, 60))
+                sc.add_box(f"/sc/wheel{i}/marker", color=(250, 250, 250), dimensions=(0.16, 0.03, 0.07), position=(0.08, 0, 0))
+                self.wheels.append((node, disc, base))
+        self.label = sc.add_label("/sc/label", "spacecraft", position=(0, 0, 0.7))
+
+    def update(self, sig: dict, dt_sim: float) -> None:
+        self.body.wxyz = tuple(sig["q"][0])
+        self.ref.wxyz = tuple(self.sim.ref["q"][0])
+        if self.wheels:
+            bad = faulty_channels(self.sim, self.sim.t)
+            # the displayed spin is slowed 20x so that hundreds of rad/s stay visible
+            self.spin = (self.spin + sig["wheel_speed"][0] * dt_sim / 20.0) % (2 * np.pi)
+            for i, (node, disc, base) in enumerate(self.wheels):
+                node.wxyz = tuple(quat_multiply(base, quat_from_rotvec(np.array([0, 0, self.spin[i]]))))
+                disc.color = RED if i in bad else (60, 60, 60)
