@@ -74,7 +74,9 @@ class ControlPanel:
         if graph:
             with gui.add_folder("Graph links"):
                 for p in graph:
-                    label = p.replace("graph.edge.", "link ").replace("graph.reference_access.", "sees reference: SC")
+                    parts = p.split(".")
+                    label = (f"link SC{int(parts[2]) + 1}-SC{int(parts[3]) + 1}" if parts[1] == "edge"
+                             else f"SC{int(parts[2]) + 1} sees the reference")
                     self.handles[p] = self._on(gui.add_checkbox(label, bool(sw[p])),
                                                lambda v, p=p: self.command({"cmd": "set", "path": p,
                                                                             "value": (1.0 if v else 0.0) if "edge" in p else v}))

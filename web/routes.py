@@ -157,7 +157,7 @@ def live_state(sid: str, request: Request) -> dict:
             "status": f.get("status", "starting"), "t": f.get("t", 0.0), "playing": f.get("playing"),
             "speed": f.get("speed"), "events": f.get("events", []), "signals": f.get("signals", {}),
             "switches": f.get("switches", {}), "diverged": f.get("diverged"),
-            "presenter_url": f"/live/{s.id}/view"}
+            "presenter_url": f"/live/{s.id}/view", "pid": s.proc.pid}
 
 
 @router.post("/api/live/{sid}/command", tags=["live"])

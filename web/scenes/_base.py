@@ -46,6 +46,12 @@ class SceneView:
         self.server = server
         self.sim = sim
 
+    def camera(self, position, look_at=(0.0, 0.0, 0.0)) -> None:
+        """Where a newly connected browser's camera starts."""
+        cam = self.server.initial_camera
+        cam.position = tuple(float(x) for x in position)
+        cam.look_at = tuple(float(x) for x in look_at)
+
     def build(self) -> None:
         raise NotImplementedError
 

@@ -15,6 +15,7 @@ class ChaserTargetScene(SceneView):
     def build(self) -> None:
         sc = self.server.scene
         sc.add_grid("/grid", width=30, height=30, position=(0, 0, -5))
+        self.camera((22.0, -18.0, 14.0))
         sc.add_frame("/target", axes_length=3.0, axes_radius=0.06)
         sc.add_box("/target/hull", color=GOLD, dimensions=(2.0, 1.6, 1.6))
         sc.add_label("/target/label", "target (orbit frame: x radial, y along-track, z normal)", position=(0, 0, 1.5))

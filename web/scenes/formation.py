@@ -19,6 +19,7 @@ class FormationScene(SceneView):
         v, f = box_mesh((1.2 * self.size, self.size, 0.8 * self.size))
         sc = self.server.scene
         sc.add_grid("/grid", width=3 * span, height=3 * span, position=(0, 0, -span / 2))
+        self.camera((1.8 * span, -1.6 * span, 1.4 * span))
         n = p.n_agents
         self.mesh = sc.add_batched_meshes_simple("/formation", v, f, batched_wxyzs=np.tile([1.0, 0, 0, 0], (n, 1)),
                                                  batched_positions=self.slots, batched_colors=self._colors())

@@ -15,6 +15,7 @@ class QuadrotorScene(SceneView):
     def build(self) -> None:
         sc = self.server.scene
         sc.add_grid("/grid", width=4, height=4, position=(0, 0, -1))
+        self.camera((2.4, -2.0, 1.8))
         self.body = sc.add_frame("/quad", axes_length=0.8, axes_radius=0.02)
         l = S * (self.sim.plant.M[0, 1] if self.sim.plant.M is not None else 0.225)
         sc.add_box("/quad/arm_x", color=BODY, dimensions=(2 * l, 0.06, 0.04))

@@ -15,6 +15,7 @@ class SpacecraftScene(SceneView):
     def build(self) -> None:
         sc = self.server.scene
         sc.add_grid("/grid", width=6, height=6, position=(0, 0, -1.5))
+        self.camera((3.2, 2.6, 2.0))
         self.ref = sc.add_box("/reference", color=GREY, dimensions=DIMS, opacity=0.25,
                               wxyz=tuple(self.sim.ref["q"][0]))
         self.body = sc.add_frame("/sc", axes_length=1.0, axes_radius=0.02)
