@@ -106,6 +106,8 @@ class Simulation:
         probe = ActuatorChain(sc.actuators, self.plant, FaultSet([[]] * self.B, (1,)), cmd_size)
         self.faults = FaultSet([s.faults for s in scs], probe.channel_shape)
         self.chain = ActuatorChain(sc.actuators, self.plant, self.faults, cmd_size)
+        for c in self.controllers.values():
+            c.distribution = self.chain.D  # the nominal D (never the faults) for laws that use ‖D‖
         self.att_noise = AttitudeNoise(sc.sensors.attitude_noise) if sc.sensors.attitude_noise else None
         self.gyro = RateGyro(sc.sensors.rate_gyro) if sc.sensors.rate_gyro else None
         self.disturbance = Disturbance([s.disturbance for s in scs], self.plant.disturbance_shape[-1])
@@ -227,7 +229,9 @@ class Simulation:
         else:
             u_cmd = self._held["u_cmd"]
         demand = self.chain.channels(u_cmd)
-        delivered = self.chain.output(t, demand, lag)
+        # faults switch at step boundaries, like live switches: a declared onset and a switch
+        # flipped at the same time give the same run
+        delivered = self.chain.output(self.t, demand, lag)
         u_plant = self.chain.to_plant(delivered)
         d = self.disturbance(t)
         parts = {f"plant.{k}": v for k, v in self.plant.derivative(t, plant_s, u_plant, d).items()}
@@ -236,12 +240,13 @@ class Simulation:
         if self.observer is not None:
             for k, v in self.observer.derivative(t, obs_s, meas, u_plant).items():
                 parts[f"observer.{k}"] = v
-        for name, c in self.controllers.items():
-            for k, v in c.derivative(t, meas, self.ref, ctrl_s[name], delivered).items():
-                parts[f"controller.{name}.{k}"] = v
+        # only the active law's states evolve; an inactive one resumes where it stopped
+        c = self.controllers[self.active]
+        for k, v in c.derivative(t, meas, self.ref, ctrl_s[self.active], delivered).items():
+            parts[f"controller.{self.active}.{k}"] = v
         aux = {"truth": truth, "meas": meas, "est": est, "command": u_cmd, "delivered": delivered,
                "before_faults": lag if lag is not None else demand,
-               "u_plant": u_plant, "disturbance": d}
+               "u_plant": u_plant, "disturbance": d, "controller_states": ctrl_s[MAIN]}
         return self.layout.pack(parts, self.B), aux
 
     def _step_once(self) -> dict[str, Any]:
@@ -315,6 +320,8 @@ class Simulation:
         sig["actuator_output"] = aux["delivered"]
         sig["actuator_before_faults"] = aux["before_faults"]
         sig.update(self.plant.control_signals(aux["u_plant"]))
+        for k, v in aux.get("controller_states", {}).items():
+            sig[f"controller_{k}"] = v
         sig["disturbance"] = aux["disturbance"]
         if "q" in sig:
             qref = self.ref["q"] if sig["q"].ndim == 2 else self.ref["q"][:, None, :]

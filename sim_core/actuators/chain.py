@@ -21,6 +21,7 @@ import numpy as np
 from pydantic import BaseModel, Field
 
 from sim_core.actuators.faults import FaultSet
+from sim_core.actuators.thrusters import SquareCantedThrusters
 from sim_core.math import saturate
 from sim_core.types import Matrix, NonNegFloat, PosFloat
 
@@ -33,6 +34,8 @@ class ActuatorParams(BaseModel):
         description="command → channels: a matrix, 'pinv' or 'transpose' of distribution, or the plant's default",
     )
     distribution: Optional[Matrix] = Field(default=None, description="channels → plant input (default identity)")
+    thrusters: Optional[SquareCantedThrusters] = Field(
+        default=None, description="a thruster cluster whose geometry gives the distribution (instead of distribution)")
     saturation: Optional[Union[PosFloat, list[PosFloat]]] = Field(
         default=None, description="per-channel magnitude limit (scalar or one per channel)"
     )
@@ -41,7 +44,11 @@ class ActuatorParams(BaseModel):
 
 class ActuatorChain:
     def __init__(self, params: ActuatorParams, plant, faults: FaultSet, command_size: int):
+        if params.thrusters is not None and params.distribution is not None:
+            raise ValueError("actuators: give thrusters or distribution, not both")
         D = None if params.distribution is None else np.asarray(params.distribution, dtype=float)
+        if params.thrusters is not None:
+            D = params.thrusters.matrix()
         if isinstance(params.allocation, str):
             if params.allocation == "default":
                 A = plant.default_allocation() if D is None else np.linalg.pinv(D)

@@ -7,7 +7,8 @@ On the delivered channel values ``τ`` (seed-002 eq. 23, seed-004 §2)::
     stuck:                  τ_f = τ_stuck             (held whatever the command)
     outage:                 τ_f = 0                   (stuck at zero)
 
-A fault is active while ``enabled`` and ``onset <= t < end``. Several faults compose:
+A fault is active while ``enabled`` and ``onset <= t < end``, with t the time at the start
+of the integration step (faults act at step boundaries, as live switches do). Several faults compose:
 effectiveness multiplies, biases add, and a stuck fault overrides both. The controller
 never sees any of it.
 """

@@ -28,6 +28,8 @@ class Controller:
 
     def __init__(self, params: Sequence[BaseModel], plant):
         self.plant = plant
+        #: the nominal actuator distribution matrix, set by the Simulation (None = identity)
+        self.distribution: np.ndarray | None = None
         self.gains: dict[str, Array] = {}
         for name, field in type(params[0]).model_fields.items():
             if name == "kind":
