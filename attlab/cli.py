@@ -152,7 +152,7 @@ def _cmd_verify(args) -> int:
         t = Table("case", "claim", "paper", "measured", "tolerance", "status", box=None)
         for r in rows:
             style = {"reproduces": "green", "FAILED": "bold red", "known-mismatch": "yellow"}[r.status]
-            rel = {"approx": "±", "less_than": "<", "greater_than": ">"}[r.relation]
+            rel = {"approx": "±", "less_than": "<", "greater_than": ">", "within_factor": "×÷", "at_most": "≤"}[r.relation]
             t.add_row(r.scenario, r.claim, _fmt(r.paper), _fmt(r.measured), f"{rel} {_fmt(r.tolerance)}",
                       f"[{style}]{r.status}[/{style}]")
         Console(width=140).print(t)

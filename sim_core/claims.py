@@ -5,7 +5,8 @@ A claim's ``metric`` names a metric of the scenario, qualified by variant when t
 variants (``pd.settling_time``), or the difference or ratio of two (``pd.energy -
 proposed.energy``, ``a.x / b.y``): a fixed two-operand grammar, never evaluated as code.
 Relations: ``approx`` (|measured - paper| <= tolerance), ``less_than`` /
-``greater_than`` (measured below / above the paper value, 0 when the paper gives none).
+``greater_than`` (measured below / above the paper value, 0 when the paper gives none),
+``within_factor`` (paper / tolerance <= measured <= paper × tolerance, order-of-magnitude bands).
 """
 
 from __future__ import annotations
@@ -14,6 +15,8 @@ import math
 import re
 from dataclasses import asdict, dataclass
 from typing import Any
+
+import numpy as np
 
 from sim_core.result import Result
 from sim_core.scenario import Scenario, ScenarioError, validate, variant_document
@@ -65,17 +68,19 @@ def needed_variants(sc: Scenario) -> list[str | None]:
 def run_variant(doc: dict, variant: str | None, source: str = "scenario", progress=None) -> Result:
     vdoc = variant_document(doc, variant)
     label = source if variant is None else f"{source} [{variant}]"
-    return Simulation.from_document(vdoc, source=label).run(progress=progress)
+    n = int(vdoc.get("verify_members", 1))
+    return Simulation.from_document(vdoc, members=n, source=label).run(progress=progress)
 
 
-def value(results: dict[str | None, Result], expr: str, member: int = 0) -> float:
+def value(results: dict[str | None, Result], expr: str, member: int = 0, aggregate: str = "member") -> float:
     terms, op = parse_metric(expr)
     vals = []
     for v, name in terms:
         res = results[v]
         if name not in res.metrics:
             raise ScenarioError(f"claim metric {expr!r}: variant {v!r} has no metric {name!r}; has {sorted(res.metrics)}")
-        vals.append(float(res.metrics[name][member]))
+        m = res.metrics[name]
+        vals.append(float(np.mean(m)) if aggregate == "mean" else float(m[member]))
     if op is None:
         return vals[0]
     return vals[0] - vals[1] if op == "-" else vals[0] / vals[1]
@@ -90,11 +95,15 @@ def evaluate(doc: dict, source: str = "scenario", results: dict | None = None) -
             results[v] = run_variant(doc, v, source)
     rows = []
     for c in sc.claims:
-        measured = value(results, c.metric, c.member)
+        measured = value(results, c.metric, c.member, c.aggregate)
         ref = c.paper if c.paper is not None else 0.0
         finite = math.isfinite(measured)
         if c.relation == "approx":
             holds = finite and abs(measured - ref) <= c.tolerance
+        elif c.relation == "at_most":
+            holds = finite and measured <= ref + c.tolerance
+        elif c.relation == "within_factor":
+            holds = finite and ref > 0 and measured > 0 and ref / c.tolerance <= measured <= ref * c.tolerance
         elif c.relation == "less_than":
             holds = measured < ref - c.tolerance if finite or measured == -math.inf else False
         else:

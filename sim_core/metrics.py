@@ -8,6 +8,7 @@ norm over the components, or one component.
   over the final ``window`` seconds (default: last 10 %)
 - overshoot: ``max(0, max_t(-sgn(x_c(0)) x_c(t))) / |x_c(0)|`` per component, worst component
 - energy ``∫ ‖u‖² dt`` and effort ``∫ ‖u‖ dt`` (trapezoidal rule; up to ``until`` when given)
+- largest absolute component (``max_abs``, for per-axis bounds)
 - RMSE ``sqrt(mean y²)`` (over the final ``window`` when given), final value, maximum
 - Euler-angle path length: ``Σ ‖Θ_{k+1} - Θ_k‖`` of the unwrapped 3-2-1 angles of a quaternion
   signal (seed-000 Fig. 13)
@@ -91,6 +92,11 @@ def evaluate(metric, t: np.ndarray, signals: dict[str, np.ndarray]) -> np.ndarra
     x = signals[metric.signal]
     if metric.kind == "euler_path_length":
         return euler_path_length(x if metric.agent is None else x[:, :, metric.agent])
+    if metric.kind == "max_abs":  # largest |component| (per-axis actuator bounds)
+        xx = np.abs(x if metric.agent is None else x[:, :, metric.agent])
+        if metric.component is not None:
+            xx = xx[..., metric.component]
+        return xx.reshape(xx.shape[0], -1).max(axis=1)
     if metric.kind == "overshoot":
         xx = x if metric.agent is None else x[:, :, metric.agent]
         return overshoot(xx[..., metric.component] if metric.component is not None else xx)

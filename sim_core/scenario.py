@@ -98,14 +98,14 @@ class Metric(_Model):
     name: str
     kind: Literal[
         "settling_time", "steady_state_error", "steady_state_max", "overshoot", "energy", "effort", "rmse", "final",
-        "max", "euler_path_length",
+        "max", "max_abs", "euler_path_length",
     ]
     signal: str = Field(description="recorded signal name (its norm over components is used)")
     component: Optional[int] = Field(default=None, description="use one component instead of the norm")
     threshold: Optional[NonNegFloat] = Field(default=None, description="settling threshold")
     window: Optional[PosFloat] = Field(default=None, description="final window (steady-state kinds, rmse), s")
     until: Optional[PosFloat] = Field(default=None, description="integrate energy/effort only up to this time, s")
-    agent: Optional[int] = None
+    agent: Optional[Union[int, list[int]]] = Field(default=None, description="formation member(s) (default all)")
 
     @model_validator(mode="after")
     def _needs(self):
@@ -116,7 +116,9 @@ class Metric(_Model):
 
 class Dispersion(_Model):
     path: str = Field(description="dotted path of a number or list in this document, e.g. plant.initial.omega")
-    distribution: Literal["normal", "uniform", "rotation"]
+    distribution: Literal["normal", "uniform", "rotation", "quaternion_vector_uniform"] = Field(
+        description="normal/uniform: offsets added to the value; rotation: a random rotation of std degrees; "
+        "quaternion_vector_uniform: a unit quaternion whose vector part is uniform in [low, high] per component")
     std: NonNegFloat = Field(default=0.0, description="normal: standard deviation; rotation: angle std in degrees")
     low: FiniteFloat = 0.0
     high: FiniteFloat = 0.0
@@ -128,8 +130,11 @@ class Claim(_Model):
     figure: Optional[str] = None
     metric: str = Field(description="name of a metric of this scenario, or 'a - b' / 'a / b' of two metrics")
     member: int = 0
+    aggregate: Literal["member", "mean"] = Field(default="member", description="one member's metric, or the mean over members")
     paper: Optional[FiniteFloat] = Field(default=None, description="the paper's value")
-    relation: Literal["approx", "less_than", "greater_than"] = "approx"
+    relation: Literal["approx", "less_than", "greater_than", "at_most", "within_factor"] = Field(
+        default="approx",
+        description="at_most: measured <= paper + tolerance (hard bounds); within_factor: paper/tolerance <= measured <= paper*tolerance")
     tolerance: NonNegFloat = Field(default=0.0, description="absolute tolerance for approx; margin for less/greater")
     status: Literal["reproduces", "known-mismatch"]
     reason: Optional[str] = None
@@ -179,6 +184,7 @@ class Scenario(_Model):
     seed: int = Field(default=0, ge=0, lt=2**63)
     divergence_limit: PosFloat = Field(default=1e8, description="any state beyond this magnitude is divergence")
     claims: list[Claim] = []
+    verify_members: int = Field(default=1, ge=1, le=10_000, description="members the claims are evaluated over (Monte Carlo cases)")
     variants: dict[str, dict[str, Any]] = Field(
         default={},
         description="named variants of this case: dotted paths to values; a mapping merges into the "
@@ -399,6 +405,13 @@ def member_documents(doc: dict, members: int, seed: int, offset: int = 0) -> lis
                 new = arr + d.std * rng.standard_normal(arr.shape)
             elif d.distribution == "uniform":
                 new = arr + rng.uniform(d.low, d.high, arr.shape)
+            elif d.distribution == "quaternion_vector_uniform":
+                if arr.shape != (4,):
+                    raise ScenarioError(f"dispersions.{k}: quaternion_vector_uniform needs a quaternion at {d.path}")
+                v = rng.uniform(d.low, d.high, 3)
+                if v @ v > 1.0:
+                    raise ScenarioError(f"dispersions.{k}: vector part beyond the unit ball; use |low|, |high| <= 0.57")
+                new = np.concatenate([[np.sqrt(1.0 - v @ v)], v])
             else:
                 if arr.shape != (4,):
                     raise ScenarioError(f"dispersions.{k}: rotation needs a quaternion at {d.path}")

@@ -332,6 +332,12 @@ class Simulation:
             sig["euler321"] = euler321_from_quat(sig["q"])
         if "euler" in sig:
             sig["euler_error"] = sig["euler"] - self.ref["euler"]
+        if hasattr(self.plant, "n_agents"):  # synchronization errors against spacecraft 1 (seed-003 P3, P4)
+            from sim_core.controllers._sync_errors import pair_errors
+
+            q_jn, w_jn = pair_errors(sig["q"], sig["omega"])
+            sig["sync_attitude_error"] = q_jn[:, :, 0, 1:]
+            sig["sync_rate_error"] = w_jn[:, :, 0, :]
         return sig
 
     def _deriv_at_current(self):

@@ -22,6 +22,9 @@ from sim_core.math.quaternion import (  # noqa: F401
     quat_canonical,
     quat_angle,
     pure,
+    quat_from_scalar_last,
+    quat_to_scalar_last,
+    E_bar_T,
 )
 from sim_core.math.mrp import mrp_from_quat, quat_from_mrp, mrp_shadow, mrp_kinematics  # noqa: F401
 from sim_core.math.euler import euler321_from_quat, quat_from_euler321  # noqa: F401

@@ -116,3 +116,21 @@ def quat_angle(q: ArrayLike) -> NDArray[np.float64]:
 def quat_kinematics(q: ArrayLike, omega: ArrayLike) -> NDArray[np.float64]:
     """``q̇ = ½ q ⊗ [0, ω]`` (seed-000 eq. 7)."""
     return 0.5 * quat_multiply(q, pure(omega))
+
+
+def quat_from_scalar_last(q: ArrayLike) -> NDArray[np.float64]:
+    """``[x, y, z, w]`` (scalar last, e.g. seed-003) → ``[w, x, y, z]``."""
+    q = np.asarray(q, dtype=float)
+    return np.concatenate([q[..., 3:], q[..., :3]], -1)
+
+
+def quat_to_scalar_last(q: ArrayLike) -> NDArray[np.float64]:
+    """``[w, x, y, z]`` → ``[x, y, z, w]``."""
+    q = np.asarray(q, dtype=float)
+    return np.concatenate([q[..., 1:], q[..., :1]], -1)
+
+
+def E_bar_T(q: ArrayLike, v: ArrayLike) -> NDArray[np.float64]:
+    """``Ē(q)ᵀ v`` with ``Ē(q) = q0 I + S(qv)`` (seed-003 eq. 11; ``q̇v = ½ Ē ω``): ``q0 v - qv × v``."""
+    q = np.asarray(q, dtype=float)
+    return q[..., :1] * v - cross(q[..., 1:], v)

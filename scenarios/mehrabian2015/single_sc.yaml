@@ -1,0 +1,59 @@
+# Mehrabian & Khorasani (2015), IEEE TCST: one spacecraft. The paper writes quaternions scalar last;
+# they are converted here to the project's scalar-first [w, x, y, z].
+name: mehrabian2015_single_sc
+description: 'Mehrabian & Khorasani 2015, one spacecraft (Figs. 1-3): the bounded law (29) with rate feedback, the velocity-free
+  law (34), and a STAND-IN for the Tayebi 2008 baseline (its equations are not in the paper). J = diag(5, 5, 6), |u_r| <=
+  1.'
+plant:
+  kind: rigid_spacecraft
+  inertia: [5.0, 5.0, 6.0]
+  initial:
+    q: [0.9381, 0.2, 0.2, 0.2]
+    omega: [-1.0, 1.0, 1.5]
+controller: {kind: bounded_attitude, alpha: 0.5, beta: 1.0, slope: 5.0, rate_feedback: true}
+controller_options:
+  velocity_free:
+    kind: bounded_attitude
+    alpha: 0.5
+    beta: 1.0
+    slope: 5.0
+    rate_feedback: false
+    gamma: 20.0
+    z0: [10.0, 10.0, 10.0]
+  tayebi_standin: {kind: tayebi_standin, kp: 0.5, kd: 0.5, Gamma: 2.0}
+variants:
+  rate_feedback: {}
+  velocity_free:
+    controller:
+      kind: bounded_attitude
+      rate_feedback: false
+      gamma: 20.0
+      z0: [10.0, 10.0, 10.0]
+  tayebi_standin:
+    controller: {kind: tayebi_standin, kp: 0.5, kd: 0.5, Gamma: 2.0}
+integrator: {method: rk4, step: 0.01, duration: 100.0, record_every: 10}
+record: [q, omega, torque, attitude_error_vector]
+metrics:
+- {name: max_axis_torque, kind: max_abs, signal: torque}
+- {name: settle_1e2, kind: settling_time, signal: attitude_error_vector, threshold: 0.01}
+- {name: final_error, kind: final, signal: attitude_error_vector}
+- {name: energy, kind: energy, signal: torque}
+figures:
+- {id: Fig. 1, title: 'Control efforts, one spacecraft', signal: torque, ylabel: u (N·m)}
+- {id: Fig. 2, title: Attitude errors, signal: attitude_error_vector, ylabel: δq̄}
+- {id: Fig. 3, title: Angular velocity errors, signal: omega, ylabel: δω (rad/s)}
+claims:
+- {id: S1-bound-29, quote: the constraint on the maximum control effort is satisfied by all the three controllers, figure: Fig.
+    1, metric: rate_feedback.max_axis_torque, paper: 1.0, relation: at_most, tolerance: 1.0e-09, status: reproduces, reason: 'per-axis
+    |u_r| <= 1 (hard bound of (29) with α = 0.5, β = 1)'}
+- {id: S1-bound-34, quote: the constraint on the maximum control effort is satisfied by all the three controllers, figure: Fig.
+    1, metric: velocity_free.max_axis_torque, paper: 1.0, relation: at_most, tolerance: 1.0e-09, status: reproduces, reason: (34)
+    is not strictly bounded by 1 per axis (Ē'Sat can reach √3) but stays below it here}
+- {id: S1-rest-29, quote: (29) brings the SC into rest, figure: Fig. 2, metric: rate_feedback.final_error, paper: 0.001, relation: less_than,
+  status: reproduces}
+- {id: S1-rest-34, quote: (34) brings the SC into rest, figure: Fig. 2, metric: velocity_free.final_error, paper: 0.01, relation: less_than,
+  status: reproduces, reason: 'research: ‖δq̄‖(100 s) = 1.9e-3'}
+- {id: S1-faster, quote: 'our proposed constrained controllers (29) and (34) ... bring the SC into rest considerably faster
+    when compared to the controller proposed in [13], [20]', figure: Fig. 2, metric: tayebi_standin.settle_1e2 - velocity_free.settle_1e2,
+  relation: greater_than, status: known-mismatch, reason: the baseline is a stand-in (its equations are not in the paper);
+    the comparison says nothing about Tayebi's law}
