@@ -246,7 +246,7 @@ class Simulation:
             parts[f"controller.{self.active}.{k}"] = v
         aux = {"truth": truth, "meas": meas, "est": est, "command": u_cmd, "delivered": delivered,
                "before_faults": lag if lag is not None else demand,
-               "u_plant": u_plant, "disturbance": d, "controller_states": ctrl_s[MAIN]}
+               "u_plant": u_plant, "disturbance": d, "controller_states": ctrl_s[self.active]}
         return self.layout.pack(parts, self.B), aux
 
     def _step_once(self) -> dict[str, Any]:
@@ -322,6 +322,14 @@ class Simulation:
         sig.update(self.plant.control_signals(aux["u_plant"]))
         for k, v in aux.get("controller_states", {}).items():
             sig[f"controller_{k}"] = v
+        law = self.controllers[self.active]
+        if hasattr(law, "signals"):  # a law's own diagnostics (sliding variables ...)
+            sig.update(law.signals(aux["meas"], self.ref, aux.get("controller_states", {})))
+        if self.plant.kind == "relative_pose":
+            sig["position_error"] = sig["p"] - self.ref["p"]
+            from sim_core.math.dual_quaternion import dq_from_pose
+
+            sig["dual_part_error"] = sig["dual_part"] - dq_from_pose(self.ref["q"], self.ref["p"])[:, 4:]
         sig["disturbance"] = aux["disturbance"]
         if "q" in sig:
             qref = self.ref["q"] if sig["q"].ndim == 2 else self.ref["q"][:, None, :]

@@ -106,9 +106,13 @@ class RelativePose(Plant):
     def leader(self, nu: np.ndarray):
         return _hill_leader(nu, self.a, self.e, self.mu[:, 0])
 
-    def derivative(self, t, s, u_in, d):
+    def natural_wrench(self, s: dict, mass: np.ndarray, inertia: np.ndarray):
+        """The wrench terms of eq. (22) other than control and disturbance, for a follower of
+        ``mass`` (B, 1) and ``inertia`` (B, 3, 3): ``(F, T)`` such that
+        ``m v̇ = F + f`` and ``J ω̇ = T + τ``. The plant uses its true mass and inertia; the
+        DFF law's nominal part Ξ̂_0 (31) calls it with the nominal ones."""
         q, p, w, v = s["q"], s["p"], s["omega"], s["v"]
-        r_l, w_l, wd_l, v_l, vd_l, nud = self.leader(s["nu"][:, 0])
+        r_l, w_l, wd_l, v_l, vd_l, _ = self.leader(s["nu"][:, 0])
         C = np.swapaxes(dcm_from_quat(q), -1, -2)
         mv = lambda M, x: np.einsum("bij,bj->bi", M, x)  # noqa: E731
         ww = mv(C, w_l)
@@ -118,24 +122,21 @@ class RelativePose(Plant):
         wd_c = mv(C, wd_l)
         r_f = mv(C, r_l) + p
         rn = np.linalg.norm(r_f, axis=-1, keepdims=True)
-        f_g = -self.mu * self.m * r_f / rn**3
-        tau_g = 3.0 * self.mu / rn**5 * cross(r_f, mv(self.J, r_f))
-        f = u_in[:, :3] + d[:, :3]
-        tau = u_in[:, 3:] + d[:, 3:]
-        vdot = (
-            -cross(wf, vf)
-            + cross(w, uu)
-            + cross(v, ww)
-            - (mv(C, vd_l) + cross(wd_c, p))
-            + (f_g + f) / self.m
-        )
-        Jw = mv(self.J, wf)
-        wdot = mv(self.J_inv, -cross(wf, Jw) + tau_g + tau) + cross(w, ww) - wd_c
+        f_g = -self.mu * mass * r_f / rn**3
+        tau_g = 3.0 * self.mu / rn**5 * cross(r_f, mv(inertia, r_f))
+        F = mass * (-cross(wf, vf) + cross(w, uu) + cross(v, ww) - (mv(C, vd_l) + cross(wd_c, p))) + f_g
+        T = -cross(wf, mv(inertia, wf)) + mv(inertia, cross(w, ww) - wd_c) + tau_g
+        return F, T
+
+    def derivative(self, t, s, u_in, d):
+        q, p, w, v = s["q"], s["p"], s["omega"], s["v"]
+        F, T = self.natural_wrench(s, self.m, self.J)
+        _, _, _, _, _, nud = self.leader(s["nu"][:, 0])
         return {
             "q": quat_kinematics(q, w),
             "p": v - cross(w, p),
-            "omega": wdot,
-            "v": vdot,
+            "omega": np.einsum("bij,bj->bi", self.J_inv, T + u_in[:, 3:] + d[:, 3:]),
+            "v": (F + u_in[:, :3] + d[:, :3]) / self.m,
             "nu": nud[:, None],
         }
 
@@ -146,6 +147,7 @@ class RelativePose(Plant):
     def truth(self, s):
         out = dict(s)
         out["dual_quaternion"] = dq_from_pose(s["q"], s["p"])
+        out["dual_part"] = out["dual_quaternion"][:, 4:]
         return out
 
     def control_signals(self, u):

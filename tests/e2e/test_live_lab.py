@@ -59,6 +59,7 @@ def test_gallery_lists_every_scenario(page, lab):
     ("demos/quadrotor_step", "quadrotor"),
     ("hu2011/stuck_case_i", "thrusters_hu2011"),
     ("mehrabian2015/heterogeneous", "formation_mehrabian2015"),
+    ("dong2016/dff", "chaser_dong2016"),
 ])
 def test_live_scenario_renders(page, lab, scenario, kind):
     from PIL import Image

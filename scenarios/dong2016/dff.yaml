@@ -1,0 +1,97 @@
+# Dong, Hu & Ma (2016), ISA Transactions: chaser-target relative pose with actuator faults.
+name: dong2016_dff
+description: >
+  Dong, Hu & Ma 2016 (Figs. 2-9): the follower's relative pose to a leader on the Table 1
+  orbit, in dual quaternions, under the DFF law (28)-(32) with loss-of-effectiveness faults on
+  every force and torque channel from t = 0, 5 N / 1 N·m limits, the paper's disturbances and a
+  true mass and inertia unknown to the law. The ADF and ADT baselines are not in the paper and
+  are not simulated. Boundary layer Φ = 0.01 (not given in the paper).
+plant:
+  kind: relative_pose
+  mass: 295.0                                   # true (the law uses 300)
+  inertia: [82.0, 80.0, 85.0]                   # true (the law uses 85, 79, 87)
+  leader: {kind: kepler, semi_major_axis: 7000000.0, eccentricity: 0.02, true_anomaly_deg: 10.0, mu: 3.986004e14}
+  initial:
+    q: [0.6245, 0.5, 0.5196, 0.3]               # Table 2 (norm 0.999992, normalised)
+    p: [-20.0, -50.0, -10.0]                    # m, follower frame (minus signs restored, research §11-D2)
+    omega: [0, 0, 0]
+    v: [0, 0, 0]
+reference:
+  quaternion: [1, 0, 0, 0]
+  position: [0.0, -10.0, 0.0]                   # p_d (sign restored, research §11-D3)
+controller:
+  kind: dual_quaternion_fault_tolerant
+  alpha: 0.6666666666666666
+  c: 0.01
+  c_dual: 0.03
+  beta: 3.0
+  beta_dual: 3.0
+  kappa: 2.0
+  kappa_dual: 2.0
+  k1: 0.5
+  sigma: 0.001
+  sigma_dual: 0.001
+  boundary_layer: 0.01
+  nominal_mass: 300.0
+  nominal_inertia: [85.0, 79.0, 87.0]
+controller_options:
+  pose_pd: {kind: pose_pd, kp_position: 2.0, kd_position: 40.0, kp_attitude: 2.0, kd_attitude: 20.0}
+actuators:
+  saturation: [5, 5, 5, 1, 1, 1]                # per axis: force N, torque N·m
+faults:                                         # Ê = diag(0.6, 0.8, 0.75) + ε diag(0.85, 0.5, 0.6)
+  - {name: force_loss, kind: loss_of_effectiveness, channels: [0, 1, 2], value: [0.6, 0.8, 0.75], onset: 0.0}
+  - {name: torque_loss, kind: loss_of_effectiveness, channels: [3, 4, 5], value: [0.85, 0.5, 0.6], onset: 0.0}
+disturbance:
+  terms:                                        # f_d = 1e-3 [5 sin .6t, sin .9t, 3 cos .5t] N; τ_d = 5e-3 [sin .8t, cos .5t, cos .3t] N·m
+    - kind: sinusoid
+      amplitude: [0.005, 0.001, 0.003, 0.005, 0.005, 0.005]
+      frequency: [0.6, 0.9, 0.5, 0.8, 0.5, 0.3]
+      phase: [0, 0, 1.5707963267948966, 0, 1.5707963267948966, 1.5707963267948966]
+integrator: {method: rk4, step: 0.05, duration: 700.0, record_every: 2}
+record: [q, dual_part, p, position_error, attitude_error_vector, euler321, sliding_s, sliding_s_dual, force, torque, controller_rho_hat]
+metrics:
+  - {name: attitude_settle, kind: settling_time, signal: attitude_error_vector, threshold: 0.003}
+  - {name: position_settle, kind: settling_time, signal: position_error, threshold: 0.1}
+  - {name: steady_attitude, kind: steady_state_max, signal: attitude_error_vector, window: 200.0}
+  - {name: steady_position, kind: steady_state_max, signal: position_error, window: 200.0}
+  - {name: steady_dual_error, kind: steady_state_max, signal: dual_part_error, window: 200.0}
+  - {name: s_settle, kind: settling_time, signal: sliding_s, threshold: 0.0001}
+  - {name: s_dual_settle, kind: settling_time, signal: sliding_s_dual, threshold: 0.0001}
+  - {name: steady_s, kind: steady_state_max, signal: sliding_s, window: 200.0}
+  - {name: steady_s_dual, kind: steady_state_max, signal: sliding_s_dual, window: 200.0}
+  - {name: max_force, kind: max_abs, signal: force}
+  - {name: max_torque, kind: max_abs, signal: torque}
+  - {name: force_y_peak, kind: max, signal: force, component: 1}
+figures:
+  - {id: "Fig. 2", title: "Attitude q_fl (real part)", signal: q, ylabel: "q_fl"}
+  - {id: "Fig. 3", title: "Dual part ½ q_fl ∘ p", signal: dual_part, ylabel: "q'_fl"}
+  - {id: "Fig. 4", title: "Relative position p (follower frame)", signal: p, ylabel: "p (m)"}
+  - {id: "Fig. 5", title: "3-2-1 Euler-angle path", signal: q, path3d: true}
+  - {id: "Fig. 7", title: "Sliding variable s (real part)", signal: sliding_s, ylabel: "s"}
+  - {id: "Fig. 7b", title: "Sliding variable s' (dual part)", signal: sliding_s_dual, ylabel: "s'"}
+  - {id: "Fig. 8", title: "Applied torque (after faults)", signal: torque, ylabel: "τ (N·m)"}
+  - {id: "Fig. 9", title: "Applied force (after faults)", signal: force, ylabel: "f (N)"}
+claims:
+  - {id: R1, quote: "converges to [1,0,0,0] within 400 s", figure: "Fig. 2", metric: attitude_settle, paper: 400.0,
+     relation: less_than, status: reproduces, reason: "‖q_v‖ < 3e-3 thereafter (research: 268 s)"}
+  - {id: R1-ss, quote: "the steady-state error is less than 3e-3", figure: "Fig. 2", metric: steady_attitude, paper: 0.003,
+     relation: less_than, status: reproduces, reason: "max ‖q_v‖ over the last 200 s"}
+  - {id: R2-ss, quote: "it converges to [0,0,-5,0] within 400 s, and the steady-state error is less than 5e-5", figure: "Fig. 3",
+     metric: steady_dual_error, paper: 0.00005, relation: less_than, status: known-mismatch,
+     reason: "the residual is set by the unknown boundary layer Φ; with Φ = 0.01 attitude jitter on the 10 m arm leaves ~1e-4 (research §12.2, E2)"}
+  - {id: R3, quote: "p converge to [0, -10, 0] within 400 s", figure: "Fig. 4", metric: position_settle, paper: 400.0,
+     relation: less_than, status: reproduces, reason: "‖p - p_d‖ < 0.1 m thereafter (research: 309 s)"}
+  - {id: R3-ss, quote: "the steady-state error is less than 2e-4 m", figure: "Fig. 4", metric: steady_position, paper: 0.0002,
+     relation: less_than, status: known-mismatch, reason: "with Φ = 0.01 a ±7e-4 m oscillation remains (research §12.2); Φ is not in the paper"}
+  - {id: R4-s, quote: "both the real and dual part of s rapidly tend to the zero within 200 s", figure: "Fig. 7", metric: s_settle,
+     paper: 200.0, relation: less_than, status: reproduces}
+  - {id: R4-s-dual, quote: "both the real and dual part of s rapidly tend to the zero within 200 s", figure: "Fig. 7", metric: s_dual_settle,
+     paper: 200.0, relation: less_than, status: known-mismatch, reason: "‖s'‖ < 1e-4 only after ~290 s with Table 2's c' = 0.03 (research §12.2, E1)"}
+  - {id: R4-ss, quote: "the steady error is less than 1e-4", figure: "Fig. 7", metric: steady_s_dual, paper: 0.0001,
+     relation: less_than, status: reproduces}
+  - {id: R6-force, quote: "the maximum output force is limited as 5 N", figure: "Fig. 9", metric: max_force, paper: 5.0,
+     relation: at_most, status: reproduces}
+  - {id: R6-torque, quote: "the maximum output torque is limited as 1 N m", figure: "Fig. 8", metric: max_torque, paper: 1.0,
+     relation: at_most, status: reproduces}
+  - {id: R5, quote: "due to fault of actuators, the amplitudes of the outputs decrease", figure: "Fig. 9", metric: force_y_peak,
+     paper: 4.0, tolerance: 0.01, status: reproduces, reason: "the y force saturates at 5 N x 0.8 effectiveness = 4 N (Fig. 9's top)"}
