@@ -179,14 +179,15 @@ def _cmd_serve(args) -> int:
     from server.config import ServerConfig
     from web.app import create_lab_app
 
-    cfg = dict(data_dir=Path(args.data), dask_address=args.dask, max_attempts=args.max_attempts)
+    cfg = dict(data_dir=Path(args.data), dask_address=args.dask, max_attempts=args.max_attempts,
+               cors_origins=args.cors_origin or [])
     if args.workers:
         cfg["workers"] = args.workers
     if args.chunk_members:
         cfg["chunk_members"] = args.chunk_members
     try:
         app = create_lab_app(ServerConfig(**cfg), host=args.host, max_sessions=args.max_sessions,
-                             idle_timeout=args.idle_timeout)
+                             idle_timeout=args.idle_timeout, max_per_client=args.max_sessions_per_client)
     except OSError as e:
         print(f"error: data directory {args.data}: {e.strerror or e}", file=sys.stderr)
         return 2
@@ -261,6 +262,8 @@ def build_parser() -> argparse.ArgumentParser:
     sv.add_argument("--chunk-members", type=int, default=None, help="members per chunk at most (default 2000)")
     sv.add_argument("--max-attempts", type=int, default=2, help="runs of a chunk whose worker died (2: retry once)")
     sv.add_argument("--max-sessions", type=int, default=40, help="live sessions at once")
+    sv.add_argument("--cors-origin", action="append", metavar="ORIGIN", help="allow this origin by CORS (default: none)")
+    sv.add_argument("--max-sessions-per-client", type=int, default=5, help="live sessions one client address may hold")
     sv.add_argument("--idle-timeout", type=float, default=120.0, help="seconds before an unwatched live session is closed")
     sv.add_argument("--log-level", default="warning")
     sv.set_defaults(func=_cmd_serve)

@@ -41,6 +41,11 @@ def create_app(config: ServerConfig | None = None, on_startup=(), on_shutdown=()
                   description="Batch jobs, scenarios and share links for the Attitude Lab simulation core.")
     app.state.config = config
     app.state.storage = storage
+    if config.cors_origins:  # closed unless configured
+        from fastapi.middleware.cors import CORSMiddleware
+
+        app.add_middleware(CORSMiddleware, allow_origins=config.cors_origins, allow_methods=["GET", "POST", "DELETE"],
+                           allow_headers=["content-type"])
 
     @app.middleware("http")
     async def limit_body(request: Request, call_next):
@@ -63,4 +68,42 @@ def create_app(config: ServerConfig | None = None, on_startup=(), on_shutdown=()
     app.include_router(scenarios.router)
     app.include_router(jobs.router)
     app.include_router(share.router)
+    _document_errors(app)
     return app
+
+
+def _document_errors(app: FastAPI) -> None:
+    """Make the OpenAPI schema say what the error handlers really send: every 4xx/5xx body is
+    ``{"detail": str | [{path, message}]}`` (ErrorResponse), and every route may answer 413
+    (body too large) and 422."""
+    from fastapi.openapi.utils import get_openapi
+
+    from server.models import ErrorResponse
+
+    def openapi():
+        if app.openapi_schema:
+            return app.openapi_schema
+        schema = get_openapi(title=app.title, version=app.version, description=app.description, routes=app.routes)
+        comps = schema.setdefault("components", {}).setdefault("schemas", {})
+        err = ErrorResponse.model_json_schema(ref_template="#/components/schemas/{model}")
+        for name, sub in err.pop("$defs", {}).items():
+            comps.setdefault(name, sub)
+        comps["ErrorResponse"] = err
+        ref = {"$ref": "#/components/schemas/ErrorResponse"}
+        body = {"content": {"application/json": {"schema": ref}}}
+        for path, ops in schema.get("paths", {}).items():
+            for method, op in ops.items():
+                responses = op.setdefault("responses", {})
+                codes = ["404", "413", "422"]
+                if path.startswith("/api/jobs/{job_id}/result"):
+                    codes.append("409")
+                if "/api/live/" in path:
+                    codes += ["403", "503"]
+                for code in codes:
+                    responses[code] = {"description": "error", **body}
+        comps.pop("HTTPValidationError", None)
+        comps.pop("ValidationError", None)
+        app.openapi_schema = schema
+        return schema
+
+    app.openapi = openapi

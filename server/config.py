@@ -25,6 +25,7 @@ class ServerConfig(BaseModel):
     dask_address: Optional[str] = None
     chunk_members: int = Field(default=2_000, ge=1, description="members per chunk at most")
     max_attempts: int = Field(default=2, ge=1, description="runs of a chunk before its job fails (2 = retry once)")
+    cors_origins: list[str] = Field(default=[], description="origins allowed by CORS (none: closed)")
     limits: Limits = Limits()
 
     @property

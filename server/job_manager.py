@@ -230,7 +230,10 @@ class JobManager:
             path = self._chunk_path(r.job_id, r.idx)
             self.storage.set_chunk(r.job_id, r.idx, status="done", progress=1.0, pid=None, sha256=sha256_file(path))
             if all(c["status"] == "done" for c in self.storage.chunks(r.job_id)):
-                self._merge(r.job_id)
+                try:
+                    self._merge(r.job_id)
+                except OSError as e:  # a full or unwritable data directory fails the job, clearly
+                    self._fail(r.job_id, f"cannot store the result in {self.storage.job_dir(r.job_id)}: {e.strerror or e}")
         elif kind == "error":  # the scenario itself fails: deterministic, no retry
             self.storage.set_chunk(r.job_id, r.idx, status="failed", error=msg, pid=None)
             self._fail(r.job_id, msg)

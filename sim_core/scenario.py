@@ -262,6 +262,46 @@ def read_document(path: str | Path, _depth: int = 0) -> dict:
     return doc
 
 
+MAX_YAML_NODES = 200_000
+MAX_YAML_DEPTH = 40
+
+
+def _check_yaml_shape(text: str, source: str) -> None:
+    """Refuse alias bombs ("billion laughs"), very deep nesting and huge documents before
+    building any Python object from them: the document's size is counted as if every alias
+    were expanded (shared nodes memoised, so the count itself stays cheap)."""
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError as e:
+        raise ScenarioError(f"{source}: not valid YAML: {e}") from None
+    if root is None:
+        return
+    memo: dict[int, int] = {}
+
+    def expanded(node, depth: int) -> int:
+        if depth > MAX_YAML_DEPTH:
+            raise ScenarioError(f"{source}: YAML nested deeper than {MAX_YAML_DEPTH} levels")
+        key = id(node)
+        if key in memo:
+            return memo[key]
+        if isinstance(node, yaml.MappingNode):
+            children = [c for kv in node.value for c in kv]
+        elif isinstance(node, yaml.SequenceNode):
+            children = node.value
+        else:
+            children = []
+        n = 1
+        for c in children:
+            n += expanded(c, depth + 1)
+            if n > MAX_YAML_NODES:
+                raise ScenarioError(f"{source}: the YAML expands to more than {MAX_YAML_NODES} nodes "
+                                    "(aliases counted expanded); refusing")
+        memo[key] = n
+        return n
+
+    expanded(root, 1)
+
+
 def _read_yaml(path: str | Path) -> dict:
     p = Path(path)
     try:
@@ -270,8 +310,10 @@ def _read_yaml(path: str | Path) -> dict:
         raise ScenarioError(f"{path}: cannot read ({e.strerror})") from None
     if size > MAX_FILE_BYTES:
         raise ScenarioError(f"{path}: file is {size} bytes; at most {MAX_FILE_BYTES}")
+    text = p.read_text()
+    _check_yaml_shape(text, str(path))
     try:
-        doc = yaml.safe_load(p.read_text())
+        doc = yaml.safe_load(text)
     except yaml.YAMLError as e:
         raise ScenarioError(f"{path}: not valid YAML: {e}") from None
     if not isinstance(doc, dict):

@@ -11,11 +11,12 @@ from web.session_manager import SessionManager
 
 
 def create_lab_app(config: ServerConfig | None = None, host: str = "127.0.0.1", max_sessions: int = 40,
-                   idle_timeout: float = 120.0) -> FastAPI:
+                   idle_timeout: float = 120.0, max_per_client: int = 5) -> FastAPI:
     holder: dict = {}
 
     def start(app: FastAPI) -> None:
-        holder["live"] = app.state.live = SessionManager(host=host, max_sessions=max_sessions, idle_timeout=idle_timeout)
+        holder["live"] = app.state.live = SessionManager(host=host, max_sessions=max_sessions, idle_timeout=idle_timeout,
+                                                       max_per_client=max_per_client)
 
     def stop(app: FastAPI) -> None:
         if "live" in holder:

@@ -60,7 +60,7 @@ def gallery() -> str:
 
 def _start(request: Request, doc: dict, seed: Optional[int]):
     try:
-        s = _manager(request).create(doc, seed)
+        s = _manager(request).create(doc, seed, owner=request.client.host if request.client else "")
     except LabFull as e:
         return HTMLResponse(f"<!doctype html><meta charset='utf-8'>{STYLE}<main><h1>The lab is full</h1>"
                             f"<p>{html.escape(str(e))}</p><p><a href='/'>back to the gallery</a></p></main>",
@@ -194,7 +194,7 @@ def live_restart(sid: str, request: Request, token: Optional[str] = None) -> dic
     doc = copy.deepcopy(s.doc)
     doc["events"] = _timeline(s)
     try:
-        new = _manager(request).create(doc, s.seed)
+        new = _manager(request).create(doc, s.seed, owner=s.owner)
     except LabFull as e:
         raise RequestError(503, [{"path": "session", "message": str(e)}]) from None
     return {"id": new.id, "url": f"/live/{new.id}?token={new.token}"}

@@ -44,15 +44,18 @@ class Session:
     ended: str | None = None
     created: float = field(default_factory=time.time)
     last_seen: float = field(default_factory=time.time)
+    owner: str = ""  # the client address that opened it
     subscribers: list = field(default_factory=list)  # (loop, asyncio.Queue)
     replies: dict = field(default_factory=dict)
     send_lock: threading.Lock = field(default_factory=threading.Lock)
 
 
 class SessionManager:
-    def __init__(self, host: str = "127.0.0.1", max_sessions: int = 40, idle_timeout: float = 120.0):
+    def __init__(self, host: str = "127.0.0.1", max_sessions: int = 40, idle_timeout: float = 120.0,
+                 max_per_client: int = 5):
         self.host = host
         self.max_sessions = max_sessions
+        self.max_per_client = max_per_client
         self.idle_timeout = idle_timeout
         self.sessions: dict[str, Session] = {}
         self._lock = threading.RLock()
@@ -64,13 +67,17 @@ class SessionManager:
 
     # ------------------------------------------------------------ lifecycle
 
-    def create(self, doc: dict, seed: int | None = None, timeout: float = 60.0) -> Session:
+    def create(self, doc: dict, seed: int | None = None, timeout: float = 60.0, owner: str = "") -> Session:
         from web.live_session import session_main
 
         with self._lock:
             live = [s for s in self.sessions.values() if s.alive]
             if len(live) >= self.max_sessions:
                 raise LabFull(f"the lab is full: {len(live)} live sessions (at most {self.max_sessions}); try again later")
+            mine = [s for s in live if s.owner == owner]
+            if owner and len(mine) >= self.max_per_client:
+                raise LabFull(f"you already have {len(mine)} live sessions open (at most {self.max_per_client} per "
+                              "client); close one first")
         parent, child = self._ctx.Pipe(duplex=True)
         proc = self._ctx.Process(target=session_main, args=(doc, seed, self.host, child), daemon=True)
         proc.start()
@@ -84,7 +91,7 @@ class SessionManager:
             raise ValueError(msg.get("error", "the live session failed to start"))
         sid = secrets.token_hex(8)
         s = Session(id=sid, token=secrets.token_urlsafe(12), doc=doc, seed=seed, proc=proc, conn=parent,
-                    ports=tuple(msg["ports"]))
+                    ports=tuple(msg["ports"]), owner=owner)
         with self._lock:
             self.sessions[sid] = s
         threading.Thread(target=self._reader, args=(s,), daemon=True, name=f"live-{sid}").start()

@@ -31,11 +31,16 @@ class SquareCantedThrusters(BaseModel):
     cant_deg: float = Field(default=5.0, ge=0.0, lt=90.0, description="cant from -x, degrees (paper: 5)")
     pattern: Literal["alt", "ccw"] = "alt"
 
-    def matrix(self) -> np.ndarray:
+    def geometry(self) -> tuple[np.ndarray, np.ndarray]:
+        """Positions ``r_i`` (4, 3) and unit force directions ``f_i`` (4, 3) in body axes."""
         d, c, th = self.d, self.c, np.radians(self.cant_deg)
         r = np.array([[-d, c, c], [-d, -c, c], [-d, -c, -c], [-d, c, -c]], dtype=float)
         yz = r[:, 1:] / np.linalg.norm(r[:, 1:], axis=1, keepdims=True)
-        tangent = np.stack([-yz[:, 1], yz[:, 0]], 1)  # counter-clockwise in the (y, z) plane
+        tangent = np.stack([-yz[:, 1], yz[:, 0]], 1)
         sense = np.array([1, -1, 1, -1.0]) if self.pattern == "alt" else np.ones(4)
         f = np.concatenate([-np.cos(th) * np.ones((4, 1)), (sense * np.sin(th))[:, None] * tangent], 1)
+        return r, f
+
+    def matrix(self) -> np.ndarray:
+        r, f = self.geometry()
         return cross(r, f).T

@@ -123,3 +123,12 @@ def test_dead_session_is_reported_and_restarts_from_its_timeline(server):
     assert st2["alive"]
     assert [e["path"] for e in st2["events"]] == ["faults.rotor1_weak.enabled"]
     assert st2["switches"]["faults.rotor1_weak.enabled"] is True
+
+
+def test_per_client_session_cap(server):
+    srv = server("--max-sessions-per-client", "1")
+    sid, token = open_session(srv)
+    r = httpx.get(f"{srv.url}/live/new", params={"scenario": "demos/quadrotor_step"})
+    assert r.status_code == 503 and "at most 1 per client" in r.text
+    httpx.delete(f"{srv.url}/api/live/{sid}", params={"token": token})
+    open_session(srv)  # room again once the first is closed

@@ -33,10 +33,32 @@ class SpacecraftScene(SceneView):
                 disc = sc.add_cylinder(f"/sc/wheel{i}/disc", radius=0.18, height=0.06, color=(60, 60, 60))
                 sc.add_box(f"/sc/wheel{i}/marker", color=(250, 250, 250), dimensions=(0.16, 0.03, 0.07), position=(0.08, 0, 0))
                 self.wheels.append((node, disc, base))
+        self.plumes = []
+        thrusters = self.sim.scenario.actuators.thrusters
+        if thrusters is not None:
+            r, f = thrusters.geometry()
+            scale = 0.6 / max(np.abs(r).max(), 1e-9)
+            for i in range(len(r)):
+                # a plume points against the thrust, from the nozzle; its length follows |F_i|
+                base = align_z(-f[i])
+                node = sc.add_frame(f"/sc/thruster{i}", show_axes=False, position=tuple(r[i] * scale), wxyz=tuple(base))
+                sc.add_box(f"/sc/thruster{i}/nozzle", color=(80, 80, 80), dimensions=(0.08, 0.08, 0.08))
+                plume = sc.add_cylinder(f"/sc/thruster{i}/plume", radius=0.05, height=1.0, color=(255, 160, 40),
+                                        opacity=0.7, position=(0, 0, 0.0), scale=(1.0, 1.0, 0.01))
+                self.plumes.append(plume)
         self.label = sc.add_label("/sc/label", "spacecraft", position=(0, 0, 0.7))
 
     def update(self, sig: dict, dt_sim: float) -> None:
         self.body.wxyz = tuple(sig["q"][0])
+        if self.plumes:
+            F = sig["actuator_output"][0]
+            ref = max(1.0, float(np.abs(F).max()))
+            bad = faulty_channels(self.sim, self.sim.t)
+            for i, plume in enumerate(self.plumes):
+                length = 0.05 + 0.8 * abs(F[i]) / ref
+                plume.scale = (1.0, 1.0, length)
+                plume.position = (0.0, 0.0, 0.5 * length * np.sign(F[i] if F[i] != 0 else 1.0))
+                plume.color = RED if i in bad else (255, 160, 40)
         self.ref.wxyz = tuple(self.sim.ref["q"][0])
         if self.wheels:
             bad = faulty_channels(self.sim, self.sim.t)
