@@ -148,7 +148,11 @@ class JobManager:
             key = (c["job_id"], c["idx"])
             if key in self.running:
                 continue
-            spec = self._spec(c["job_id"])
+            try:
+                spec = self._spec(c["job_id"])
+            except (OSError, ValueError) as e:  # its folder is gone, unreadable or full: fail it, clearly
+                self._fail(c["job_id"], f"cannot read the job's files in {self.storage.job_dir(c['job_id'])}: {e}")
+                continue
             chunk_spec = {"doc": spec["doc"], "point": spec["points"][c["point"]], "members": c["members"],
                           "member_offset": c["member_offset"], "seed": spec["seed"],
                           "disperse": spec["members"] > 1, "record": spec.get("record")}

@@ -120,3 +120,24 @@ def test_dask_local_cluster_gives_identical_results(lab_server):
     via_local = lab_l.signals(job_l)
     for k in ("q", "omega", "torque"):
         np.testing.assert_array_equal(via_dask[k], via_local[k])
+
+
+def test_data_dir_failure_on_a_job_is_a_clear_error(lab_server, tmp_path):
+    data = tmp_path / "lab"
+    srv = lab_server("--workers", "1", data=data)
+    lab = LabClient(srv.url)
+    blocker = lab.submit(PEER, overrides={"integrator.duration": 20.0})
+    victim = lab.submit(PEER, overrides={"integrator.duration": 1.0})
+    # the victim's result folder becomes a file: every write there fails (as on a full disk)
+    job_dir = data / "jobs" / victim
+    for f in job_dir.iterdir():
+        spec = f.read_bytes() if f.name == "spec.json" else None
+    import shutil
+
+    shutil.rmtree(job_dir)
+    job_dir.write_text("not a directory")
+    info = lab.wait(victim, timeout=60)
+    assert info["status"] == "failed" and "cannot" in info["error"] and victim in info["error"]
+    assert lab.wait(blocker, timeout=60)["status"] == "done"  # the others are not affected
+    assert spec is not None
+    assert lab.wait(lab.submit(PEER, overrides={"integrator.duration": 1.0}), timeout=60)["status"] == "done"
