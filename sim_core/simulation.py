@@ -383,6 +383,7 @@ class Simulation:
         if self.att_noise is not None:
             out["sensors.attitude_noise.enabled"] = self.att_noise.enabled
             out["sensors.attitude_noise.half_angle_deg"] = float(np.rad2deg(self.att_noise.beta))
+            out["sensors.attitude_noise.model"] = self.att_noise.model
         if self.gyro is not None:
             out["sensors.rate_gyro.enabled"] = self.gyro.enabled
             out["sensors.rate_gyro.noise_std"] = self.gyro.std
@@ -436,6 +437,10 @@ class Simulation:
                 raise KeyError(f"no sensor {parts[1]!r} in this scenario")
             if parts[2] == "enabled":
                 sensor.enabled = bool(value)
+            elif parts[2] == "model" and sensor is self.att_noise:
+                if value not in ("cone", "rotation"):
+                    raise ValueError(f"noise model {value!r}: expected 'cone' or 'rotation'")
+                sensor.model = value
             elif parts[2] == "half_angle_deg" and sensor is self.att_noise:
                 sensor.beta = float(np.deg2rad(_finite(value)))
             elif parts[2] == "noise_std" and sensor is self.gyro:

@@ -86,3 +86,16 @@ def test_formation_link_fault_slows_sync(scenario_doc):
     err_a = a.signals["attitude_error_angle"][0, -1, 1:].max()
     err_b = b.signals["attitude_error_angle"][0, -1, 1:].max()
     assert err_b > 3 * err_a
+
+
+def test_noise_model_switch(slew):
+    doc = apply_overrides(slew, {"sensors.attitude_noise.enabled": True, "sensors.attitude_noise.half_angle_deg": 0.5,
+                                 "integrator.duration": 1.0})
+    a = Simulation.from_document(doc)
+    assert a.switches()["sensors.attitude_noise.model"] == "rotation"
+    a.set_switch("sensors.attitude_noise.model", "cone")
+    ra = a.run()
+    b = Simulation.from_document(apply_overrides(doc, {"sensors.attitude_noise.model": "cone"})).run()
+    np.testing.assert_array_equal(ra.signals["q_measured"], b.signals["q_measured"])
+    with pytest.raises(ValueError, match="expected 'cone' or 'rotation'"):
+        a.set_switch("sensors.attitude_noise.model", "gaussian")

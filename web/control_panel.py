@@ -67,6 +67,10 @@ class ControlPanel:
                 if path in sw:
                     self.handles[path] = self._on(gui.add_checkbox(path.split(".")[-2].replace("_", " "), sw[path]),
                                                   self._set(path))
+            if "sensors.attitude_noise.model" in sw:
+                p = "sensors.attitude_noise.model"
+                self.handles[p] = self._on(gui.add_dropdown("noise model", ["cone", "rotation"], initial_value=sw[p]),
+                                           self._set(p))
             if "sensors.attitude_noise.half_angle_deg" in sw:
                 p = "sensors.attitude_noise.half_angle_deg"
                 self.handles[p] = self._on(gui.add_slider("noise half-angle (deg)", 0.0, 1.0, 0.01, sw[p]), self._set(p))
