@@ -8,15 +8,15 @@ import sys
 import numpy as np
 import pytest
 
+from tests.helpers import verify_rows
+
 from sim_core.math import euler321_from_quat, quat_conjugate, quat_error, quat_rotate, quat_to_rotvec
 from sim_core.simulation import Simulation
 
 
 @pytest.fixture(scope="module")
 def rows():
-    out = subprocess.run([sys.executable, "-m", "attlab.cli", "verify", "dong2016", "--json"], capture_output=True, text=True)
-    assert out.returncode in (0, 1), out.stderr
-    return json.loads(out.stdout)
+    return verify_rows("dong2016")
 
 
 def test_every_reproduces_claim_holds(rows):

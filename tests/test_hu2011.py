@@ -8,6 +8,8 @@ import sys
 import numpy as np
 import pytest
 
+from tests.helpers import verify_rows
+
 from sim_core.actuators.faults import FaultSet
 from sim_core.actuators.thrusters import SquareCantedThrusters
 from sim_core.scenario import apply_overrides, variant_document
@@ -16,9 +18,7 @@ from sim_core.simulation import Simulation
 
 @pytest.fixture(scope="module")
 def rows():
-    out = subprocess.run([sys.executable, "-m", "attlab.cli", "verify", "hu2011", "--json"], capture_output=True, text=True)
-    assert out.returncode in (0, 1), out.stderr
-    return json.loads(out.stdout)
+    return verify_rows("hu2011")
 
 
 def test_every_reproduces_claim_holds(rows):

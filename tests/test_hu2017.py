@@ -8,6 +8,8 @@ import sys
 import numpy as np
 import pytest
 
+from tests.helpers import verify_rows as run_verify
+
 from sim_core.math import quat_kinematics, quat_normalize, sig, skew
 from sim_core.observers.finite_time_velocity import error_quaternion
 from sim_core.scenario import apply_overrides, validate
@@ -18,10 +20,7 @@ rng = np.random.default_rng(5)
 
 @pytest.fixture(scope="module")
 def verify_rows():
-    out = subprocess.run([sys.executable, "-m", "attlab.cli", "verify", "hu2017", "--json"],
-                         capture_output=True, text=True)
-    assert out.returncode in (0, 1), out.stderr
-    return json.loads(out.stdout)
+    return run_verify("hu2017")
 
 
 def test_every_reproduces_claim_holds(verify_rows):

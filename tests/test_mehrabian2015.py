@@ -8,6 +8,8 @@ import sys
 import numpy as np
 import pytest
 
+from tests.helpers import verify_rows
+
 from sim_core.controllers._sync_errors import pair_errors
 from sim_core.math import (
     dcm_from_quat,
@@ -27,10 +29,7 @@ rng = np.random.default_rng(3)
 
 @pytest.fixture(scope="module")
 def rows():
-    out = subprocess.run([sys.executable, "-m", "attlab.cli", "verify", "mehrabian2015", "--json"], capture_output=True,
-                         text=True)
-    assert out.returncode in (0, 1), out.stderr
-    return json.loads(out.stdout)
+    return verify_rows("mehrabian2015")
 
 
 def test_every_reproduces_claim_holds(rows):
