@@ -68,7 +68,12 @@ def test_mutated_documents_give_a_scenario_or_a_field_error(base, picks, drop):
             if isinstance(holder, dict):
                 holder.pop(last, None)
                 continue
-        doc = apply_overrides(doc, {path: value})
+        try:
+            doc = apply_overrides(doc, {path: value})
+        except ScenarioError as e:
+            # generated keys may be empty or contain dots: the override is refused by name
+            assert path in str(e) or repr(path) in str(e)
+            return
     _try_build(doc)
 
 
