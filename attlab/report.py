@@ -17,7 +17,8 @@ from sim_core.claims import evaluate
 from sim_core.math import euler321_from_quat
 from sim_core.scenario import ScenarioError, read_document, validate
 
-LABELS = {"q": ["q0", "q1", "q2", "q3"], "euler321": ["yaw", "pitch", "roll"]}
+LABELS = {"q": ["q0", "q1", "q2", "q3"], "euler321": ["yaw", "pitch", "roll"], "euler": ["roll", "pitch", "yaw"],
+          "euler_rate": ["roll rate", "pitch rate", "yaw rate"], "euler_error": ["roll", "pitch", "yaw"]}
 
 
 def _slug(s: str) -> str:
@@ -48,25 +49,14 @@ def _draw(fig_spec, results: dict, path: Path) -> None:
         fig, axes = plt.subplots(comps, 1, figsize=(6.4, 1.2 + 1.6 * comps), sharex=True, squeeze=False)
         for c, n in zip(colors, names):
             res = results[n]
-            t, x = res.t, res.signals[fig_spec.signal][0]
-            sel = t <= (fig_spec.t_max or t[-1]) + 1e-12
-            if fig_spec.cumulative_energy:
-                y = np.linalg.norm(x, axis=-1) ** 2
-                series = [np.concatenate([[0.0], np.cumsum(0.5 * (y[1:] + y[:-1]) * np.diff(t))])]
-            elif fig_spec.norm:
-                series = [np.linalg.norm(x, axis=-1) if x.ndim > 1 else np.abs(x)]
-            elif fig_spec.component is not None:
-                series = [x[:, fig_spec.component]]
-            else:
-                series = [x] if x.ndim == 1 else [x[:, i] for i in range(x.shape[-1])]
-            for i, s in enumerate(series):
-                ax = axes[i, 0]
-                ax.plot(t[sel], s[sel], color=c, lw=1.1, label=n if i == 0 else None)
-                if fig_spec.log:
-                    ax.set_yscale("log")
-                lab = LABELS.get(fig_spec.signal, [f"{fig_spec.signal}[{j}]" for j in range(len(series))])
-                ax.set_ylabel(fig_spec.ylabel if len(series) == 1 else lab[i] if i < len(lab) else str(i))
-                ax.grid(alpha=0.3)
+            members = range(res.signals[fig_spec.signal].shape[0]) if fig_spec.all_members else [0]
+            for m in members:
+                _curves(fig_spec, axes, res.t, fig_spec.scale * res.signals[fig_spec.signal][m], c,
+                        n if m == 0 else None, thin=fig_spec.all_members)
+        for ax in axes[:, 0]:
+            for b in fig_spec.bands:
+                for v in (b, -b):
+                    ax.axhline(v, color="k", ls="--", lw=0.8)
         if len(names) > 1:
             axes[0, 0].legend(fontsize=8)
         axes[-1, 0].set_xlabel("t (s)")
@@ -74,6 +64,29 @@ def _draw(fig_spec, results: dict, path: Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)
+
+
+def _curves(fig_spec, axes, t, x, color, label, thin=False) -> None:
+    """One member's curves: the norm, one component, or every component in its own axes."""
+    sel = t <= (fig_spec.t_max or t[-1]) + 1e-12
+    if fig_spec.cumulative_energy:
+        y = np.linalg.norm(x, axis=-1) ** 2
+        series = [np.concatenate([[0.0], np.cumsum(0.5 * (y[1:] + y[:-1]) * np.diff(t))])]
+    elif fig_spec.norm:
+        series = [np.linalg.norm(x, axis=-1) if x.ndim > 1 else np.abs(x)]
+    elif fig_spec.component is not None:
+        series = [x[:, fig_spec.component]]
+    else:
+        series = [x] if x.ndim == 1 else [x[:, i] for i in range(x.shape[-1])]
+    for i, s in enumerate(series):
+        ax = axes[i, 0]
+        ax.plot(t[sel], s[sel], color=color, lw=0.4 if thin else 1.1, alpha=0.5 if thin else 1.0,
+                label=label if i == 0 else None)
+        if fig_spec.log:
+            ax.set_yscale("log")
+        lab = LABELS.get(fig_spec.signal, [f"{fig_spec.signal}[{j}]" for j in range(len(series))])
+        ax.set_ylabel(fig_spec.ylabel if len(series) == 1 else lab[i] if i < len(lab) else str(i))
+        ax.grid(alpha=0.3)
 
 
 def write_report(paper: str, out: Path, jobs: int | None = None) -> Path:

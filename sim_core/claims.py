@@ -80,7 +80,10 @@ def value(results: dict[str | None, Result], expr: str, member: int = 0, aggrega
         if name not in res.metrics:
             raise ScenarioError(f"claim metric {expr!r}: variant {v!r} has no metric {name!r}; has {sorted(res.metrics)}")
         m = res.metrics[name]
-        vals.append(float(np.mean(m)) if aggregate == "mean" else float(m[member]))
+        if aggregate == "member":
+            vals.append(float(m[member]))
+        else:
+            vals.append(float({"mean": np.mean, "max": np.max, "min": np.min, "median": np.median}[aggregate](m)))
     if op is None:
         return vals[0]
     return vals[0] - vals[1] if op == "-" else vals[0] / vals[1]

@@ -1,12 +1,13 @@
 """Batched performance metrics over recorded signals ``x`` of shape ``(B, T, ...)`` at times
 ``t`` (``(T,)``). Each reduces the signal to a scalar series ``y(t)`` first: its Euclidean
-norm over the components, or one component.
+norm over the components, its largest |component| (``reduce: max_abs``), or one component.
 
 - settling time: the first recorded time after the last sample with ``y > threshold``
   (``t[0]`` if it never exceeds, ``inf`` if it still exceeds at the end)
 - steady-state error: mean (``steady_state_error``) or maximum (``steady_state_max``) of ``y``
   over the final ``window`` seconds (default: last 10 %)
-- overshoot: ``max(0, max_t(-sgn(x_c(0)) x_c(t))) / |x_c(0)|`` per component, worst component
+- overshoot: ``max(0, max_t(-sgn(x_c(0)) x_c(t))) / |x_c(0)|`` per component, worst component;
+  ``crossing`` is the same excursion in the signal's own units (not divided by ``|x_c(0)|``)
 - energy ``∫ ‖u‖² dt`` and effort ``∫ ‖u‖ dt`` (trapezoidal rule; up to ``until`` when given)
 - largest absolute component (``max_abs``, for per-axis bounds)
 - RMSE ``sqrt(mean y²)`` (over the final ``window`` when given), final value, maximum
@@ -28,15 +29,28 @@ def _trapz(y: np.ndarray, t: np.ndarray) -> np.ndarray:
     return np.sum(0.5 * (y[:, 1:] + y[:, :-1]) * dt, axis=1)
 
 
-def scalar_series(x: np.ndarray, component: int | None = None, agent: int | None = None) -> np.ndarray:
-    """``(B, T)`` norm (or one component) of a ``(B, T, ...)`` signal."""
+def scalar_series(x: np.ndarray, component: int | None = None, agent: int | None = None, reduce: str = "norm") -> np.ndarray:
+    """``(B, T)`` norm, largest |component| (``reduce="max_abs"``) or one component of a
+    ``(B, T, ...)`` signal."""
     if agent is not None:
         x = x[:, :, agent]
     if component is not None:
         return x[..., component] if x.ndim >= 3 else x
     if x.ndim == 2:
         return np.abs(x)
-    return np.sqrt(np.sum(x.reshape(x.shape[0], x.shape[1], -1) ** 2, axis=-1))
+    flat = x.reshape(x.shape[0], x.shape[1], -1)
+    if reduce == "max_abs":
+        return np.abs(flat).max(axis=-1)
+    return np.sqrt(np.sum(flat**2, axis=-1))
+
+
+def crossing(x: np.ndarray) -> np.ndarray:
+    """Largest excursion past zero against the initial sign, in the signal's units, worst
+    component: ``max_c max_t(-sgn(x_c(0)) x_c(t))`` floored at 0 (components starting at 0
+    count as not crossing)."""
+    x = x.reshape(x.shape[0], x.shape[1], -1)
+    over = np.max(-np.sign(x[:, :1, :]) * x, axis=1)
+    return np.maximum(over, 0.0).max(axis=1)
 
 
 def settling_time(y: np.ndarray, t: np.ndarray, threshold: float) -> np.ndarray:
@@ -97,10 +111,11 @@ def evaluate(metric, t: np.ndarray, signals: dict[str, np.ndarray]) -> np.ndarra
         if metric.component is not None:
             xx = xx[..., metric.component]
         return xx.reshape(xx.shape[0], -1).max(axis=1)
-    if metric.kind == "overshoot":
+    if metric.kind in ("overshoot", "crossing"):
         xx = x if metric.agent is None else x[:, :, metric.agent]
-        return overshoot(xx[..., metric.component] if metric.component is not None else xx)
-    y = scalar_series(x, metric.component, metric.agent)
+        xx = xx[..., metric.component] if metric.component is not None else xx
+        return overshoot(xx) if metric.kind == "overshoot" else crossing(xx)
+    y = scalar_series(x, metric.component, metric.agent, metric.reduce)
     k = metric.kind
     if k == "settling_time":
         return settling_time(y, t, metric.threshold)

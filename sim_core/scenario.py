@@ -98,10 +98,11 @@ class Metric(_Model):
     name: str
     kind: Literal[
         "settling_time", "steady_state_error", "steady_state_max", "overshoot", "energy", "effort", "rmse", "final",
-        "max", "max_abs", "euler_path_length",
+        "max", "max_abs", "euler_path_length", "crossing",
     ]
     signal: str = Field(description="recorded signal name (its norm over components is used)")
     component: Optional[int] = Field(default=None, description="use one component instead of the norm")
+    reduce: Literal["norm", "max_abs"] = Field(default="norm", description="reduce components by the Euclidean norm or the largest |component|")
     threshold: Optional[NonNegFloat] = Field(default=None, description="settling threshold")
     window: Optional[PosFloat] = Field(default=None, description="final window (steady-state kinds, rmse), s")
     until: Optional[PosFloat] = Field(default=None, description="integrate energy/effort only up to this time, s")
@@ -116,12 +117,16 @@ class Metric(_Model):
 
 class Dispersion(_Model):
     path: str = Field(description="dotted path of a number or list in this document, e.g. plant.initial.omega")
-    distribution: Literal["normal", "uniform", "rotation", "quaternion_vector_uniform"] = Field(
+    distribution: Literal["normal", "uniform", "rotation", "quaternion_vector_uniform", "grid"] = Field(
         description="normal/uniform: offsets added to the value; rotation: a random rotation of std degrees; "
-        "quaternion_vector_uniform: a unit quaternion whose vector part is uniform in [low, high] per component")
+        "quaternion_vector_uniform: a unit quaternion whose vector part is uniform in [low, high] per component; "
+        "grid: member i adds low + (high - low) j/(count - 1), j = (i // stride) mod count, times scale")
     std: NonNegFloat = Field(default=0.0, description="normal: standard deviation; rotation: angle std in degrees")
     low: FiniteFloat = 0.0
     high: FiniteFloat = 0.0
+    count: int = Field(default=2, ge=2, le=100_000, description="grid: number of levels from low to high")
+    stride: int = Field(default=1, ge=1, le=10_000_000, description="grid: members per level (to nest grids)")
+    scale: Optional[list[FiniteFloat]] = Field(default=None, description="grid: per-component factor of the offset")
 
 
 class Claim(_Model):
@@ -130,7 +135,8 @@ class Claim(_Model):
     figure: Optional[str] = None
     metric: str = Field(description="name of a metric of this scenario, or 'a - b' / 'a / b' of two metrics")
     member: int = 0
-    aggregate: Literal["member", "mean"] = Field(default="member", description="one member's metric, or the mean over members")
+    aggregate: Literal["member", "mean", "max", "min", "median"] = Field(
+        default="member", description="one member's metric, or the mean/max/min/median over members")
     paper: Optional[FiniteFloat] = Field(default=None, description="the paper's value")
     relation: Literal["approx", "less_than", "greater_than", "at_most", "within_factor"] = Field(
         default="approx",
@@ -153,6 +159,9 @@ class Figure(_Model):
     path3d: bool = Field(default=False, description="3-D path of the 3-2-1 Euler angles of a quaternion signal")
     log: bool = False
     t_max: Optional[PosFloat] = None
+    all_members: bool = Field(default=False, description="draw every member of a batch (a family of curves)")
+    bands: list[FiniteFloat] = Field(default=[], description="draw ±value lines (constraint bounds), in plotted units")
+    scale: FiniteFloat = Field(default=1.0, description="factor applied to the signal before plotting (e.g. 57.29578 for degrees)")
     ylabel: str = ""
 
 
@@ -447,6 +456,13 @@ def member_documents(doc: dict, members: int, seed: int, offset: int = 0) -> lis
                 new = arr + d.std * rng.standard_normal(arr.shape)
             elif d.distribution == "uniform":
                 new = arr + rng.uniform(d.low, d.high, arr.shape)
+            elif d.distribution == "grid":
+                level = (i // d.stride) % d.count
+                off = d.low + (d.high - d.low) * level / (d.count - 1)
+                factor = np.ones(arr.shape) if d.scale is None else np.asarray(d.scale, dtype=float)
+                if factor.shape != arr.shape:
+                    raise ScenarioError(f"dispersions.{k}.scale: expected {arr.size} factors for {d.path}")
+                new = arr + off * factor
             elif d.distribution == "quaternion_vector_uniform":
                 if arr.shape != (4,):
                     raise ScenarioError(f"dispersions.{k}: quaternion_vector_uniform needs a quaternion at {d.path}")

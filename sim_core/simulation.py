@@ -112,6 +112,8 @@ class Simulation:
         self.gyro = RateGyro(sc.sensors.rate_gyro) if sc.sensors.rate_gyro else None
         self.disturbance = Disturbance([s.disturbance for s in scs], self.plant.disturbance_shape[-1])
         self.ref = self._reference(scs)
+        for c in self.controllers.values():
+            c.reference = self.ref
         integ = sc.integrator
         self.h = integ.step
         self.n_steps = integ.n_steps
@@ -207,23 +209,28 @@ class Simulation:
                 self._noise_counter[key] = counter
                 self._held["noise_" + key] = sensor.sample(self.seed, self.member_ids, counter, truth[sig].shape)
 
-    def _measure(self, truth, obs_states):
+    def _measure(self, t, truth, obs_states):
         meas = dict(truth)
         if self.att_noise is not None and "q" in truth:
             meas["q"] = self.att_noise.apply(truth["q"], self._held["noise_q"])
         if self.gyro is not None and "omega" in truth:
             meas["omega"] = self.gyro.apply(truth["omega"], self._held["noise_w"])
+        if self.att_noise is not None or self.gyro is not None:  # caches derived from the true state
+            for k in [k for k in meas if k.startswith("_")]:
+                del meas[k]
         est = {}
         if self.observer is not None:
             est = self.observer.estimate(obs_states, meas)
             if self.observer_on:
                 meas.update(est)
+                if getattr(self.observer, "needs_true_disturbance", False):  # an oracle, documented per observer
+                    meas["disturbance_true"] = self.disturbance(t)
         return meas, est
 
     def _deriv(self, t: float, x: np.ndarray):
         plant_s, lag, obs_s, ctrl_s = self._split(x)
         truth = self.plant.truth(plant_s)
-        meas, est = self._measure(truth, obs_s)
+        meas, est = self._measure(t, truth, obs_s)
         if self.ctrl_every is None:
             u_cmd = self.controllers[self.active].command(t, meas, self.ref, ctrl_s[self.active])
         else:
@@ -258,7 +265,7 @@ class Simulation:
         truth = self.plant.truth(plant_s)
         self._sample(self.t, truth)
         if self.ctrl_every is not None and self.k % self.ctrl_every == 0:
-            meas, _ = self._measure(truth, obs_s)
+            meas, _ = self._measure(self.t, truth, obs_s)
             self._held["u_cmd"] = self.controllers[self.active].command(self.t, meas, self.ref, ctrl_s[self.active])
         with np.errstate(all="ignore"):
             if self.method == "rk4":
@@ -307,7 +314,7 @@ class Simulation:
             self._sample(self.t, truth)
             with np.errstate(all="ignore"):
                 _, aux = self._deriv_at_current()
-        sig = dict(aux["truth"])
+        sig = {k: v for k, v in aux["truth"].items() if not k.startswith("_")}
         for k, v in aux["est"].items():
             if k in aux["truth"]:
                 sig[f"{k}_hat"] = v
@@ -325,6 +332,13 @@ class Simulation:
         law = self.controllers[self.active]
         if hasattr(law, "signals"):  # a law's own diagnostics (sliding variables ...)
             sig.update(law.signals(aux["meas"], self.ref, aux.get("controller_states", {})))
+        if hasattr(self.plant, "input_signals"):  # signals that need the input, e.g. seed-001's lumped d
+            sig.update(self.plant.input_signals(aux["truth"], aux["u_plant"], aux["disturbance"]))
+            if "lumped_disturbance" in sig and "disturbance_error" in sig:  # exact-derivative observer
+                sig["disturbance_hat"] = sig["lumped_disturbance"] - sig["disturbance_error"]
+                sig["disturbance_estimate_error"] = sig["disturbance_error"]
+            elif "lumped_disturbance" in sig and "disturbance_hat" in sig:
+                sig["disturbance_estimate_error"] = sig["lumped_disturbance"] - sig["disturbance_hat"]
         if self.plant.kind == "relative_pose":
             sig["position_error"] = sig["p"] - self.ref["p"]
             from sim_core.math.dual_quaternion import dq_from_pose
@@ -351,7 +365,7 @@ class Simulation:
     def _deriv_at_current(self):
         if self.ctrl_every is not None:
             plant_s, lag, obs_s, ctrl_s = self._split(self.x)
-            meas, _ = self._measure(self.plant.truth(plant_s), obs_s)
+            meas, _ = self._measure(self.t, self.plant.truth(plant_s), obs_s)
             if self._held["u_cmd"] is None or self.k % self.ctrl_every == 0:
                 self._held["u_cmd"] = self.controllers[self.active].command(self.t, meas, self.ref, ctrl_s[self.active])
         return self._deriv(self.t, self.x)
@@ -479,11 +493,21 @@ class Simulation:
         times = np.empty(n_rec)
         r = 0
         report_every = max(1, self.n_steps // 200)
+        frozen_sig = None
         while True:
             at_end = self.k >= self.n_steps
             if at_end:
                 self._rec_t = self.t
                 sig = self.signals_now()
+            elif frozen_sig is not None or self.frozen.all():
+                # every member has diverged and is frozen: the rest of the run repeats its last
+                # state without integrating (a diverged batch costs no more than its divergence)
+                if frozen_sig is None:
+                    frozen_sig = {k: np.array(v) for k, v in self.signals_now().items()}
+                self._rec_t = self.t
+                sig = frozen_sig if self.k % self.record_every == 0 else None
+                self.k += 1
+                self.t = self.k * self.h
             else:
                 aux = self._step_once_keep_t()
                 sig = self.signals_now(aux) if aux is not None else None

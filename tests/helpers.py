@@ -62,10 +62,10 @@ class LabServer:
                 pass
 
 
-def verify_rows(ref: str) -> list[dict]:
-    """``attlab verify REF --json`` in a subprocess: one row per claim."""
+def verify_rows(*refs: str) -> list[dict]:
+    """``attlab verify REF... --json`` in a subprocess: one row per claim."""
     import json
 
-    out = subprocess.run([sys.executable, "-m", "attlab.cli", "verify", ref, "--json"], capture_output=True, text=True)
+    out = subprocess.run([sys.executable, "-m", "attlab.cli", "verify", *refs, "--json"], capture_output=True, text=True)
     assert out.returncode in (0, 1), out.stderr
     return json.loads(out.stdout)

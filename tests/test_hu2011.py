@@ -53,7 +53,7 @@ def test_controller_is_blind_to_the_fault(scenario_doc):
         assert not isinstance(v, FaultSet)
     sim.step(600)  # past the 5 s onset
     plant_s, lag, obs_s, ctrl_s = sim._split(sim.x)
-    meas, _ = sim._measure(sim.plant.truth(plant_s), obs_s)
+    meas, _ = sim._measure(sim.t, sim.plant.truth(plant_s), obs_s)
     u_fault = ctrl.command(sim.t, meas, sim.ref, ctrl_s["main"])
     sim.set_switch("faults.thruster1_stuck.enabled", False)
     u_none = ctrl.command(sim.t, dict(meas), sim.ref, {k: v.copy() for k, v in ctrl_s["main"].items()})

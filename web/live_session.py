@@ -22,7 +22,8 @@ FRAME_HZ = 30.0
 SEND_EVERY = 3  # frames to the manager at 10 Hz
 MAX_STEPS_PER_TICK = 5000
 FRAME_SIGNALS = ("q", "omega", "wheel_speed", "euler", "p", "v", "torque", "force", "rotor_thrust", "command",
-                 "actuator_before_faults", "actuator_output", "attitude_error_angle", "omega_hat", "omega_error")
+                 "actuator_before_faults", "actuator_output", "attitude_error_angle", "omega_hat", "omega_error",
+                 "euler_rate", "disturbance_hat", "filter_error")
 
 
 def _finite_list(a) -> Any:

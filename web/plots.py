@@ -33,9 +33,13 @@ def chart_specs(sim) -> list[tuple[str, str, callable]]:
         specs.append(("force (N)", "force", lambda s: s[0]))
     elif kind == "quadrotor_attitude":
         specs.append(("Euler angles (deg)", "euler", lambda s: deg(s[0])))
+        specs.append(("Euler rates Θ̇ (deg/s)", "euler_rate", lambda s: deg(s[0])))
         specs.append(("body rate (deg/s)", "omega", lambda s: deg(s[0])))
         specs.append(("rotor thrust (N)" if sim.plant.M is not None else "torque (N·m)",
                       "rotor_thrust" if sim.plant.M is not None else "torque", lambda s: s[0]))
+        # present only with seed-001's observer and law (LivePlots skips absent signals)
+        specs.append(("disturbance estimate d̂ (rad/s²)", "disturbance_hat", lambda s: s[0]))
+        specs.append(("filter error e_f", "filter_error", lambda s: s[0]))
     return specs
 
 

@@ -30,6 +30,8 @@ class Controller:
         self.plant = plant
         #: the nominal actuator distribution matrix, set by the Simulation (None = identity)
         self.distribution: np.ndarray | None = None
+        #: the scenario's reference (same dict as passed to ``command``), set by the Simulation
+        self.reference: dict[str, Array] = {}
         self.gains: dict[str, Array] = {}
         for name, field in type(params[0]).model_fields.items():
             if name == "kind":

@@ -37,6 +37,8 @@ class QuadrotorInitial(ComponentParams):
     kind: Literal["initial"] = "initial"
     euler_deg: Vector3 = Field(default=[0.0, 0, 0], description="Θ(0) = [roll, pitch, yaw], degrees")
     omega_deg: Vector3 = Field(default=[0.0, 0, 0], description="body rate ω(0), deg/s")
+    euler_rate_deg: Optional[Vector3] = Field(
+        default=None, description="Θ̇(0), deg/s; when given it sets ω(0) = W(Θ0)⁻¹ Θ̇(0) instead of omega_deg")
 
 
 class QuadrotorAttitudeParams(ComponentParams):
@@ -49,16 +51,48 @@ class QuadrotorAttitudeParams(ComponentParams):
 def euler_rate_matrix(theta: np.ndarray) -> np.ndarray:
     """W(Θ) of eq. (38), shape ``(..., 3, 3)``."""
     phi, th = theta[..., 0], theta[..., 1]
-    sp, cp, tt, ct = np.sin(phi), np.cos(phi), np.tan(th), np.cos(th)
-    one, zero = np.ones_like(phi), np.zeros_like(phi)
-    return np.stack(
-        [
-            np.stack([one, sp * tt, cp * tt], -1),
-            np.stack([zero, cp, -sp], -1),
-            np.stack([zero, sp / ct, cp / ct], -1),
-        ],
-        -2,
-    )
+    sp, cp, ct = np.sin(phi), np.cos(phi), np.cos(th)
+    tt = np.sin(th) / ct
+    W = np.zeros(theta.shape[:-1] + (3, 3))
+    W[..., 0, 0] = 1.0
+    W[..., 0, 1], W[..., 0, 2] = sp * tt, cp * tt
+    W[..., 1, 1], W[..., 1, 2] = cp, -sp
+    W[..., 2, 1], W[..., 2, 2] = sp / ct, cp / ct
+    return W
+
+
+def euler_rate_matrix_dot(theta: np.ndarray, theta_dot: np.ndarray) -> np.ndarray:
+    """Ẇ(Θ, Θ̇), the time derivative of :func:`euler_rate_matrix` (for d/dt Θ̇ = Ẇω + Wω̇)."""
+    phi, th = theta[..., 0], theta[..., 1]
+    dphi, dth = theta_dot[..., 0], theta_dot[..., 1]
+    sp, cp, ct = np.sin(phi), np.cos(phi), np.cos(th)
+    tt = np.sin(th) / ct
+    sec2 = 1.0 / ct**2
+    Wd = np.zeros(theta.shape[:-1] + (3, 3))
+    Wd[..., 0, 1] = cp * tt * dphi + sp * sec2 * dth
+    Wd[..., 0, 2] = -sp * tt * dphi + cp * sec2 * dth
+    Wd[..., 1, 1], Wd[..., 1, 2] = -sp * dphi, -cp * dphi
+    Wd[..., 2, 1] = (cp * dphi + sp * tt * dth) / ct
+    Wd[..., 2, 2] = (-sp * dphi + cp * tt * dth) / ct
+    return Wd
+
+
+def measured_euler_rate(meas: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """``(W(Θ), Θ̇ = W(Θ)ω)`` of the measured Euler angles and rates, computed once per
+    measurement dict (observer, law and torque mapping of one evaluation share it)."""
+    cached = meas.get("_euler_rate_cache")
+    if cached is None:
+        W = euler_rate_matrix(meas["euler"])
+        cached = (W, np.einsum("bij,bj->bi", W, meas["omega"]))
+        meas["_euler_rate_cache"] = cached
+    return cached
+
+
+def gyroscopic(omega: np.ndarray, Jd: np.ndarray) -> np.ndarray:
+    """g(ω) of eqs. (37)/(40): ``[(J2-J3)/J1 qr, (J3-J1)/J2 rp, (J1-J2)/J3 pq]``."""
+    J1, J2, J3 = Jd[..., 0], Jd[..., 1], Jd[..., 2]
+    p, q, r = omega[..., 0], omega[..., 1], omega[..., 2]
+    return np.stack([(J2 - J3) / J1 * q * r, (J3 - J1) / J2 * r * p, (J1 - J2) / J3 * p * q], -1)
 
 
 @register("plant")
@@ -73,6 +107,12 @@ class QuadrotorAttitude(Plant):
             raise ValueError("inertia: expected 3 diagonal values")
         self.theta0 = np.deg2rad([p.initial.euler_deg for p in params])
         self.w0 = np.deg2rad([p.initial.omega_deg for p in params])
+        rates = [p.initial.euler_rate_deg for p in params]
+        if any(r is not None for r in rates):
+            if any(r is None for r in rates):
+                raise ValueError("initial.euler_rate_deg: give it for every member or none")
+            W0 = euler_rate_matrix(self.theta0)
+            self.w0 = np.linalg.solve(W0, np.deg2rad(rates)[..., None])[..., 0]
         rp = params[0].rotors
         if rp is not None:
             l, c = rp.arm_length, rp.drag_ratio
@@ -93,22 +133,31 @@ class QuadrotorAttitude(Plant):
 
     def derivative(self, t, s, u, d):
         w = s["omega"]
-        J1, J2, J3 = self.Jd[:, 0], self.Jd[:, 1], self.Jd[:, 2]
-        gyro = np.stack(
-            [(J2 - J3) / J1 * w[:, 1] * w[:, 2], (J3 - J1) / J2 * w[:, 2] * w[:, 0], (J1 - J2) / J3 * w[:, 0] * w[:, 1]],
-            -1,
-        )
-        wdot = gyro + self.body_torque(u) / self.Jd + d
+        wdot = gyroscopic(w, self.Jd) + self.body_torque(u) / self.Jd + d
         return {"euler": np.einsum("bij,bj->bi", euler_rate_matrix(s["euler"]), w), "omega": wdot}
 
     def truth(self, s):
         e = s["euler"]
+        W = euler_rate_matrix(e)
+        rate = np.einsum("bij,bj->bi", W, s["omega"])
         return {
             "euler": e,
             "omega": s["omega"],
-            "euler_rate": np.einsum("bij,bj->bi", euler_rate_matrix(e), s["omega"]),
+            "euler_rate": rate,
             "q": quat_from_euler321(e[:, ::-1]),
+            "_euler_rate_cache": (W, rate),  # for measured_euler_rate; dropped when a sensor adds noise
         }
+
+    def input_signals(self, truth, u, d):
+        """The lumped disturbance of seed-001 eq. (40), ``d = Θ̈ - g(ω) - J⁻¹u``: the
+        kinematic coupling ``Ṙ ω + R ω̇`` plus the external ``d_ω``; what the
+        disturbance observer estimates."""
+        w, theta, x2 = truth["omega"], truth["euler"], truth["euler_rate"]
+        tau = self.body_torque(u)
+        wdot = gyroscopic(w, self.Jd) + tau / self.Jd + d
+        x2dot = (np.einsum("bij,bj->bi", euler_rate_matrix_dot(theta, x2), w)
+                 + np.einsum("bij,bj->bi", euler_rate_matrix(theta), wdot))
+        return {"lumped_disturbance": x2dot - gyroscopic(w, self.Jd) - tau / self.Jd}
 
     def control_signals(self, u):
         if self.M is not None:

@@ -1,0 +1,51 @@
+# Xuan-Mung et al. (2025), Mathematics 13(11) 1810: the quadrotor, observer and law shared by
+# every case (seed-001 §4, Tables 1-2; research notes seed-001.md §5, §8). Table 1 inertias
+# and arm length; the plus-configuration mixer (41) with our signs; Table 2 gains with the
+# equations' naming (k11, k12 on e1; k21, k22 on e2). What the paper leaves out (step,
+# duration, observer and filter start, the derivative the observer needs) is ours and named.
+plant:
+  kind: quadrotor_attitude
+  inertia: [0.0119, 0.0131, 0.0232]                   # kg·m², Table 1
+  rotors: {kind: plus, arm_length: 0.225, drag_ratio: 0.05}
+  initial: {euler_deg: [0, 0, 0], omega_deg: [0, 0, 0]}
+observer:
+  kind: finite_time_disturbance
+  alpha: 0.7
+  lam: 5.0
+  lam_p: 1.0
+  lam_pp: 2.0
+  gamma1: 0.1
+  gamma2: 0.01
+  derivative: filtered                                # ours: the paper does not say how η̇2 is obtained
+  derivative_time_constant: 0.002
+controller:
+  kind: constrained_backstepping
+  c1_deg: [36, 36, 36]                                # π/5
+  c2_deg: [45, 45, 45]                                # π/4 rad/s, on Θ̇
+  chi1: 0.7
+  chi2: 1.5
+  k11: 1.0
+  k12: 2.0
+  k21: 10.0
+  k22: 30.0
+  tau: 0.01
+  chi3_rule: printed
+  rate_cap: 0.0                                       # the printed law
+controller_options:
+  pd: {kind: quadrotor_pd, kp: 36.0, kd: 12.0}                 # ours (the paper has no baseline)
+  backstepping: {kind: quadrotor_backstepping, k1: 3.0, k2: 8.0}   # ours
+faults:
+  - {name: rotor1_weak, kind: loss_of_effectiveness, channels: [0], value: 0.7, onset: 0.5, enabled: false}
+  - {name: rotor2_stuck, kind: stuck, channels: [1], value: 0.0, onset: 0.5, enabled: false}
+record: [euler, euler_rate, euler_error, omega, torque, rotor_thrust, filter_error, virtual_rate,
+         disturbance_hat, lumped_disturbance, disturbance_estimate_error]
+metrics:
+  - {name: max_attitude, kind: max_abs, signal: euler}
+  - {name: max_euler_rate, kind: max_abs, signal: euler_rate}
+  - {name: max_body_rate, kind: max_abs, signal: omega}
+  - {name: settle_1deg, kind: settling_time, signal: euler_error, reduce: max_abs, threshold: 0.017453292519943295}
+  - {name: settle_0p8deg, kind: settling_time, signal: euler_error, reduce: max_abs, threshold: 0.013962634015954637}
+  - {name: crossing, kind: crossing, signal: euler_error}
+  - {name: steady_error, kind: steady_state_max, signal: euler_error, reduce: max_abs, window: 0.5}
+  - {name: steady_torque_rms, kind: rmse, signal: torque, window: 1.0}
+  - {name: filter_settle, kind: settling_time, signal: filter_error, reduce: max_abs, threshold: 0.01}

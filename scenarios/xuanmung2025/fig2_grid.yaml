@@ -1,0 +1,85 @@
+extends: _common.yaml
+name: xuanmung2025_fig2_grid
+description: >
+  Xuan-Mung et al. 2025, §4.2, Fig. 2 and Table 3 (simulation row): regulation to zero from
+  345 initial conditions, attitudes -35…35° (15 levels) × Euler rates -44…44°/s (23 levels),
+  the grid of the research notes with its corners, run as one batch. Member i starts at
+  Θ = a·(1, -1, 1), Θ̇ = r·(1, 1, -1) with a = level i // 23, r = level i mod 23, so the three
+  axes cover (a, r), (-a, r) and (a, -r). The observer takes η̇2 exactly (the research
+  notes' ideal loop): with the delayed derivative, near-constraint starts fail (research
+  §10 item 6). Step 1e-5 s, needed near the constraints (1e-4 violates them).
+plant:
+  initial: {euler_deg: [0, 0, 0], euler_rate_deg: [0, 0, 0]}
+observer: {derivative: exact}
+integrator: {method: rk4, step: 1.0e-5, duration: 3.0, record_every: 100}
+record: [euler, euler_rate, euler_error, omega, torque, filter_error]
+verify_members: 345
+dispersions:
+  - {path: plant.initial.euler_deg, distribution: grid, low: -35, high: 35, count: 15, stride: 23, scale: [1, -1, 1]}
+  - {path: plant.initial.euler_rate_deg, distribution: grid, low: -44, high: 44, count: 23, stride: 1, scale: [1, 1, -1]}
+figures:
+  - {id: "Fig. 2a", title: "Attitudes from the 345 initial conditions (±36° bounds)", signal: euler, all_members: true,
+     scale: 57.29577951308232, bands: [36.0], ylabel: "Θ (deg)"}
+  - {id: "Fig. 2b", title: "Euler rates from the 345 initial conditions (±45°/s bounds)", signal: euler_rate,
+     all_members: true, scale: 57.29577951308232, bands: [45.0], ylabel: "Θ̇ (deg/s)"}
+claims:
+  - id: G1
+    quote: "even though the initial values are set as ±35 degrees and ±44 deg/s ... the attitudes and angular rate do not exceed such limits"
+    figure: "Fig. 2a"
+    metric: max_attitude
+    aggregate: max
+    paper: 0.6283185307179586          # 36°, rad
+    relation: less_than
+    status: reproduces
+    reason: "every member, every sample; the research runs peaked at 35.17°"
+  - id: G2
+    quote: "(the angular rates) do not exceed such limits"
+    figure: "Fig. 2b"
+    metric: max_euler_rate
+    aggregate: max
+    paper: 0.7853981633974483          # 45°/s on Θ̇, rad/s
+    relation: less_than
+    status: reproduces
+    reason: "the design constrains the Euler rates Θ̇ (research §4.6)"
+  - id: G3
+    quote: "(Remark 6) -c2 < ω < c2: the body rates stay inside 45 deg/s"
+    figure: "Fig. 2b"
+    metric: max_body_rate
+    aggregate: max
+    paper: 0.7853981633974483
+    relation: less_than
+    status: known-mismatch
+    reason: "only Θ̇ is constrained by construction; the body rate ω = W⁻¹Θ̇ exceeds 45°/s from the tilted corners (research §4.6)"
+  - id: G4
+    quote: "the attitudes ... converge rapidly to zero, and the convergence time is bounded by the value of 1.7 s"
+    figure: "Fig. 2a"
+    metric: settle_1deg
+    aggregate: max
+    paper: 1.7
+    tolerance: 0.1
+    status: reproduces
+    reason: "read off a plot; 'converged' taken as within 1° on every axis (research §10: 1.63 s worst case)"
+  - id: G5
+    quote: "Table 3, Proposed (simulation): overshoot 0 deg"
+    metric: crossing
+    aggregate: max
+    paper: 0.0
+    relation: at_most
+    tolerance: 0.00017453292519943296  # 0.01°
+    status: reproduces
+    reason: "largest excursion past zero against the initial sign, every member and axis"
+  - id: G6
+    quote: "Table 3, Proposed (simulation): steady-state error 0 deg"
+    metric: steady_error
+    aggregate: max
+    paper: 0.0
+    tolerance: 0.00017453292519943296  # 0.01° over the last 0.5 s
+    status: reproduces
+  - id: G7
+    quote: "Table 3, Proposed (simulation): convergence time 1.7 s"
+    metric: settle_1deg
+    aggregate: median
+    paper: 1.7
+    relation: at_most
+    status: reproduces
+    reason: "the typical member converges well inside the bound (research median 1.23 s within 1°)"

@@ -1,0 +1,129 @@
+"""Finite-time unknown-input disturbance observer of Xuan-Mung et al. (2025), eqs. (6)-(15)
+(seed-001 §2), per axis on the quadrotor's x1 = Θ, x2 = Θ̇::
+
+    (6)  ẋ2 = -γ1 ẋ1 + h u + d_l,   d_l = d + γ1 ẋ1 + g         lumped disturbance
+    (7)  ẍa = -γ1 ẋa + h u                                        auxiliary system
+    (8)  η = [x1 - xa, x2 - ẋa]
+    (9)  η̂̇1 = η̂2,   η̂̇2 = η̇2 + ρ(η - η̂)                         ((1/γ2) ψ̇ = η̇2: γ2 cancels)
+    (10) ρ(e) = Σ_i λ sig^αi(e_i) + λ' sig^αi'(e_i) + λ'' e_i,
+         α1 = α/(2-α), α2 = α, α1' = (4-3α)/(2-α), α2' = (4-3α)/(3-2α)
+    (11) d̂_l = γ1 η̂2 + η̇2
+    (12) d̂ = -γ1 x2 - g + d̂_l
+
+so that the estimation error obeys ``ė1 = e2, ė2 = -ρ(e)`` (13) and d - d̂ = γ1 e2 (14)-(15).
+The paper does not say how η̇2 (the derivative of the measured rate) is obtained
+(research §9 A3). ``derivative`` chooses:
+
+- ``filtered`` (ours): η̇2 ≈ (η2 - z)/T_f with ż = (η2 - z)/T_f, a first-order dirty
+  derivative, the continuous-time counterpart of a backward difference. d̂ then lags d by
+  about T_f; since d contains the control (R(Θ)J⁻¹u) this closes a fast loop through u.
+- ``exact``: η̇2 taken exactly. Then (13) is autonomous and d̂ = d - γ1 e2 exactly; the
+  observer integrates e = η - η̂ and the law solves the control-dependent loop in closed form
+  (:mod:`sim_core.controllers._euler_torque`). This needs the true external d_ω, which the
+  Simulation supplies as an oracle: the research notes' "ideal" closed loop (§10), the only
+  one that reproduces the paper's near-constraint Fig. 2 runs.
+
+Gains default to Table 2: α = 0.7, [λ, λ', λ''] = [5, 1, 2] for both error components
+(research §2, mapping [A]), γ1 = 0.1, γ2 = 0.01 (no effect).
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from sim_core.math import sig
+from sim_core.observers._base import Observer
+from sim_core.plants.quadrotor_attitude import gyroscopic, measured_euler_rate
+from sim_core.registry import ComponentParams, register
+from sim_core.stacking import stack
+from sim_core.types import FiniteFloat, PosFloat
+
+
+class FiniteTimeDisturbanceObserverParams(ComponentParams):
+    kind: Literal["finite_time_disturbance"] = "finite_time_disturbance"
+    alpha: float = Field(default=0.7, gt=0.0, lt=1.0, description="α in (0, 1)")
+    lam: PosFloat = Field(default=5.0, description="λ_i, the sig^αi gain")
+    lam_p: PosFloat = Field(default=1.0, description="λ_i', the sig^αi' gain")
+    lam_pp: PosFloat = Field(default=2.0, description="λ_i'', the linear gain")
+    gamma1: PosFloat = 0.1
+    gamma2: PosFloat = Field(default=0.01, description="cancels out of (9)-(11); kept for the record")
+    derivative: Literal["filtered", "exact"] = Field(default="filtered", description="how η̇2 is obtained (see module notes)")
+    derivative_time_constant: PosFloat = Field(default=0.002, description="T_f of the filtered derivative, s")
+    eta_hat0: list[FiniteFloat] = Field(default=[0.0, 0.0], min_length=2, max_length=2,
+                                        description="η̂(0) = [η̂1, η̂2] on every axis (η(0) = 0)")
+
+
+def exponents(alpha):
+    """(α1, α2, α1', α2') of eq. (10)."""
+    return alpha / (2 - alpha), alpha, (4 - 3 * alpha) / (2 - alpha), (4 - 3 * alpha) / (3 - 2 * alpha)
+
+
+def rho(e1: np.ndarray, e2: np.ndarray, alpha, lam, lam_p, lam_pp) -> np.ndarray:
+    """ρ(η_e) of eq. (10)."""
+    a1, a2, a1p, a2p = exponents(alpha)
+    return (lam * sig(e1, a1) + lam_p * sig(e1, a1p) + lam_pp * e1
+            + lam * sig(e2, a2) + lam_p * sig(e2, a2p) + lam_pp * e2)
+
+
+@register("observer")
+class FiniteTimeDisturbanceObserver(Observer):
+    Params = FiniteTimeDisturbanceObserverParams
+    plants = frozenset({"quadrotor_attitude"})
+    description = "Xuan-Mung 2025 finite-time disturbance observer, eqs. (6)-(12)"
+
+    def __init__(self, params, plant):
+        super().__init__(params, plant)
+        col = lambda k: stack(params, k)[:, None]  # noqa: E731  (per-member gains over the 3 axes)
+        self.alpha, self.lam, self.lam_p, self.lam_pp, self.gamma1, self.Tf = (
+            col(k) for k in ("alpha", "lam", "lam_p", "lam_pp", "gamma1", "derivative_time_constant"))
+        self.exact = params[0].derivative == "exact"
+        #: the Simulation adds the true external disturbance to the measurement as ``disturbance_true``
+        self.needs_true_disturbance = self.exact
+        self.eta_hat0 = stack(params, "eta_hat0")  # (B, 2)
+
+    def state_shapes(self):
+        if self.exact:
+            return {"eta_e1": (3,), "eta_e2": (3,)}
+        return {"xa": (3,), "xa_dot": (3,), "eta_hat1": (3,), "eta_hat2": (3,), "z": (3,)}
+
+    def initial_state(self, meas):
+        e = np.broadcast_to(self.eta_hat0[:, None, :], meas["euler"].shape[:1] + (3, 2))
+        if self.exact:  # η(0) = 0, so η_e(0) = -η̂(0)
+            return {"eta_e1": -e[..., 0].copy(), "eta_e2": -e[..., 1].copy()}
+        x2 = self._x2(meas)
+        return {"xa": meas["euler"].copy(), "xa_dot": x2.copy(), "eta_hat1": e[..., 0].copy(), "eta_hat2": e[..., 1].copy(),
+                "z": np.zeros_like(x2)}
+
+    @staticmethod
+    def _x2(meas):
+        return measured_euler_rate(meas)[1]
+
+    def _rho(self, e1, e2):
+        return rho(e1, e2, self.alpha, self.lam, self.lam_p, self.lam_pp)
+
+    def estimate(self, states, meas):
+        if self.exact:
+            return {"disturbance_error": self.gamma1 * states["eta_e2"]}
+        x2 = self._x2(meas)
+        eta2_dot = (x2 - states["xa_dot"] - states["z"]) / self.Tf
+        d_l = self.gamma1 * states["eta_hat2"] + eta2_dot
+        return {"disturbance_hat": -self.gamma1 * x2 - gyroscopic(meas["omega"], self.plant.Jd) + d_l}
+
+    def derivative(self, t, states, meas, plant_input):
+        if self.exact:
+            return {"eta_e1": states["eta_e2"], "eta_e2": -self._rho(states["eta_e1"], states["eta_e2"])}
+        x2 = self._x2(meas)
+        u = self.plant.control_signals(plant_input)["torque"]
+        xa_ddot = -self.gamma1 * states["xa_dot"] + u / self.plant.Jd
+        eta1, eta2 = meas["euler"] - states["xa"], x2 - states["xa_dot"]
+        eta2_dot = (eta2 - states["z"]) / self.Tf
+        return {
+            "xa": states["xa_dot"],
+            "xa_dot": xa_ddot,
+            "eta_hat1": states["eta_hat2"],
+            "eta_hat2": eta2_dot + self._rho(eta1 - states["eta_hat1"], eta2 - states["eta_hat2"]),
+            "z": eta2_dot,
+        }
