@@ -389,6 +389,8 @@ class Simulation:
             prefix = "controller" if name == MAIN else f"controller_options.{name}"
             for g, v in c.gains.items():
                 out[f"{prefix}.{g}"] = v[0].tolist()
+            for g in c.options:
+                out[f"{prefix}.{g}"] = getattr(c, g)
         if self.observer is not None:
             out["observer"] = self.observer_on
         for i, n in enumerate(self.faults.names):

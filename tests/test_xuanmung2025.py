@@ -171,3 +171,18 @@ def test_moderate_grid_converges_without_overshoot(scenario_doc):
     assert res.metrics["settle_1deg"].max() <= 1.7
     assert res.metrics["crossing"].max() <= 0.01 * DEG
     assert res.metrics["max_euler_rate"].max() < 45 * DEG
+
+
+def test_fig2_draws_every_member_with_the_bounds(corners, tmp_path):
+    from PIL import Image
+
+    from attlab.report import _draw
+    from sim_core.scenario import read_document, validate
+    from tests.conftest import SCENARIOS
+
+    sc = validate(read_document(SCENARIOS / "xuanmung2025/fig2_grid.yaml"))
+    spec = next(f for f in sc.figures if f.id == "Fig. 2a")
+    _draw(spec, {"run": corners}, tmp_path / "fig2a.png")
+    img = np.asarray(Image.open(tmp_path / "fig2a.png").convert("L"), dtype=float)
+    # three axes panels, each with six member curves and two dashed bounds: far from blank
+    assert img.shape[0] > 400 and img.std() > 20

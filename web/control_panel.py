@@ -46,6 +46,13 @@ class ControlPanel:
                 self.handles["observer"] = self._on(gui.add_checkbox(f"Observer ({sim.observer.kind})", sw["observer"]),
                                                     self._set("observer"))
             for path, v in sw.items():
+                law = sim.controllers["main" if path.startswith("controller.") else path.split(".")[1]] \
+                    if path.startswith(("controller.", "controller_options.")) else None
+                if law is not None and isinstance(v, str) and path.split(".")[-1] in law.options:
+                    label = path.replace("controller_options.", "").replace("controller.", "main.")
+                    self.handles[path] = self._on(
+                        gui.add_dropdown(label, list(law.options[path.split(".")[-1]]), initial_value=v), self._set(path))
+                    continue
                 if (path.startswith("controller.") or path.startswith("controller_options.")) and isinstance(v, float):
                     hi = max(1.0, abs(v) * 4.0)
                     self.handles[path] = self._on(

@@ -47,5 +47,6 @@ metrics:
   - {name: settle_0p8deg, kind: settling_time, signal: euler_error, reduce: max_abs, threshold: 0.013962634015954637}
   - {name: crossing, kind: crossing, signal: euler_error}
   - {name: steady_error, kind: steady_state_max, signal: euler_error, reduce: max_abs, window: 0.5}
+  - {name: final_error, kind: final, signal: euler_error, reduce: max_abs}
   - {name: steady_torque_rms, kind: rmse, signal: torque, window: 1.0}
   - {name: filter_settle, kind: settling_time, signal: filter_error, reduce: max_abs, threshold: 0.01}

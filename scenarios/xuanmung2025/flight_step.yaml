@@ -12,9 +12,9 @@ description: >
 reference:
   euler321_deg: [30, 25, 25]            # [yaw, pitch, roll] = x_d1 of Table 2
 integrator: {method: rk4, step: 2.5e-4, duration: 3.0, control_period: 0.0025, record_every: 10}
+controller: {rate_cap: 0.95, chi3_rule: floor_chi1}   # the modified scheme runs live; the panel switches back
 variants:
-  modified:
-    controller: {rate_cap: 0.95, chi3_rule: floor_chi1}
+  modified: {}
   printed_chi3:
     controller: {rate_cap: 0.95, chi3_rule: printed}
   printed:

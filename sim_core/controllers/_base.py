@@ -25,6 +25,8 @@ class Controller:
     #: plant kinds this law is written for
     plants: ClassVar[frozenset[str]]
     description: ClassVar[str] = ""
+    #: text parameters that may be switched live, with their allowed values
+    options: ClassVar[dict[str, tuple[str, ...]]] = {}
 
     def __init__(self, params: Sequence[BaseModel], plant):
         self.plant = plant
@@ -43,6 +45,11 @@ class Controller:
             self.gains[name] = np.asarray(vals, dtype=float)
 
     def set_gain(self, name: str, value) -> None:
+        if name in self.options:
+            if value not in self.options[name]:
+                raise ValueError(f"{name} {value!r}: expected one of {list(self.options[name])}")
+            setattr(self, name, value)
+            return
         if name not in self.gains:
             raise KeyError(f"controller {self.kind!r} has no gain {name!r}; gains: {sorted(self.gains)}")
         g = self.gains[name]

@@ -57,6 +57,7 @@ class ConstrainedBackstepping(Controller):
     Params = ConstrainedBacksteppingParams
     plants = frozenset({"quadrotor_attitude"})
     description = "Xuan-Mung 2025 constrained finite-time backstepping with fast filter, eqs. (16)-(25)"
+    options = {"chi3_rule": ("printed", "floor_chi1", "none")}
 
     def state_shapes(self):
         return {"nu_hat": (3,)}

@@ -60,6 +60,7 @@ def test_gallery_lists_every_scenario(page, lab):
     ("hu2011/stuck_case_i", "thrusters_hu2011"),
     ("mehrabian2015/heterogeneous", "formation_mehrabian2015"),
     ("dong2016/dff", "chaser_dong2016"),
+    ("xuanmung2025/flight_step", "quadrotor_xuanmung2025"),
 ])
 def test_live_scenario_renders(page, lab, scenario, kind):
     from PIL import Image
@@ -145,3 +146,30 @@ def test_panel_fault_controller_share_and_presenter(page, browser, lab):
     viewer.screenshot(path=str(ARTIFACTS / "presenter_page.png"))
     viewer.close()
     assert state(lab, sid)["t"] == final["t"]  # nothing changed it
+
+
+def test_xuanmung2025_panel_switches_law_options_observer_and_rotor_fault(page, lab):
+    """Seed-001 live: its χ3 rule, observer and stuck-rotor switches in the panel act on the run,
+    and its own signals (Euler rates, d̂, e_f) stream in the frames."""
+    sid, token, frame = open_live(page, lab, "xuanmung2025/flight_step")
+    frame.get_by_label("rotor2_stuck (stuck)").wait_for(timeout=VIEW_TIMEOUT)
+    wait_for(lambda: state(lab, sid)["t"] > 0.6, what="the run to pass the fault onset")
+    sig = state(lab, sid)["signals"]
+    assert {"euler_rate", "disturbance_hat", "filter_error", "rotor_thrust"} <= set(sig)
+
+    frame.get_by_label("main.chi3_rule").click()
+    frame.get_by_role("option", name="printed").click()
+    wait_for(lambda: state(lab, sid)["switches"].get("controller.chi3_rule") == "printed", what="the χ3 switch")
+
+    frame.get_by_label("Observer (finite_time_disturbance)").uncheck()
+    wait_for(lambda: state(lab, sid)["switches"].get("observer") is False, what="the observer switch")
+
+    frame.get_by_label("rotor2_stuck (stuck)").check()
+    wait_for(lambda: state(lab, sid)["switches"].get("faults.rotor2_stuck.enabled") is True, what="the fault switch")
+    time.sleep(0.5)
+    sig = state(lab, sid)["signals"]
+    # the printed χ3 rule chatters, so rotor 2 is still being asked for thrust; it delivers none
+    assert sig["actuator_output"][1] == 0.0 and abs(sig["actuator_before_faults"][1]) > 0.0
+    paths = [e["path"] for e in state(lab, sid)["events"]]
+    assert paths == ["controller.chi3_rule", "observer", "faults.rotor2_stuck.enabled"]
+    httpx.delete(f"{lab.url}/api/live/{sid}", params={"token": token})
