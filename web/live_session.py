@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 FRAME_HZ = 30.0
-SEND_EVERY = 3  # frames to the manager at 10 Hz
+SEND_EVERY = 1  # every frame (30 Hz) goes to the manager and on to WebSocket clients
 MAX_STEPS_PER_TICK = 5000
 FRAME_SIGNALS = ("q", "omega", "wheel_speed", "euler", "p", "v", "torque", "force", "rotor_thrust", "command",
                  "actuator_before_faults", "actuator_output", "attitude_error_angle", "omega_hat", "omega_error",
@@ -166,11 +166,15 @@ class LiveSession:
             sig = self.sim.signals_now()
             t, status = self.sim.t, self.status
         for srv, scene, plots in zip(self.servers, self.scenes, self.plots):
+            plots.push(t, sig)
+            if not srv.get_clients():  # nobody is looking: keep the history, skip the drawing
+                scene.stale = True
+                continue
             with srv.atomic():
                 scene.update(sig, dt_sim)
-                plots.push(t, sig)
-                if draw_plots:
+                if draw_plots or scene.stale:
                     plots.draw(status)
+                scene.stale = False
 
     # ---------------------------------------------------------------- process main
 

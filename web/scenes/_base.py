@@ -45,6 +45,8 @@ class SceneView:
     def __init__(self, server, sim):
         self.server = server
         self.sim = sim
+        #: set while no browser watches this server (updates skipped); the next view redraws
+        self.stale = False
 
     def camera(self, position, look_at=(0.0, 0.0, 0.0)) -> None:
         """Where a newly connected browser's camera starts."""

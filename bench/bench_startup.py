@@ -1,0 +1,98 @@
+"""Start-up: ``attlab serve`` until it answers, and the first live frame after a page load.
+
+- serve: wall seconds from starting the process to the first 200 from ``/api/scenarios``
+  (a fresh data directory: SQLite created, workers started);
+- live, API: from requesting ``/live/new`` (which starts the session process and its Viser
+  servers) to the first frame on the session's WebSocket;
+- live, browser (``--browser``, Debian's Chromium through Playwright): from ``page.goto`` of
+  ``/live/new`` to the 3-D canvas inside the viewer and the panel's first control.
+
+``python bench/bench_startup.py [--repeat 3] [--browser]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import json
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import httpx
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from tests.helpers import LabServer  # noqa: E402
+
+SCENARIO = "hu2017/case_c"
+CHROMIUM_ARGS = ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+                 "--disable-background-networking"]
+
+
+async def first_frame(srv) -> float:
+    import websockets
+
+    t0 = time.perf_counter()
+    r = httpx.get(f"{srv.url}/live/new", params={"scenario": SCENARIO}, timeout=120)
+    sid, token = r.headers["location"].split("/live/")[1].split("?token=")
+    async with websockets.connect(f"ws://127.0.0.1:{srv.port}/ws/live/{sid}?token={token}") as ws:
+        while json.loads(await ws.recv()).get("type") != "frame":
+            pass
+    dt = time.perf_counter() - t0
+    httpx.delete(f"{srv.url}/api/live/{sid}", params={"token": token})
+    return dt
+
+
+def browser_load(srv) -> tuple[float, float]:
+    import shutil
+
+    from playwright.sync_api import sync_playwright
+
+    exe = shutil.which("chromium") or shutil.which("chromium-browser")
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=exe, args=CHROMIUM_ARGS)
+        page = b.new_page(viewport={"width": 1400, "height": 850})
+        t0 = time.perf_counter()
+        page.goto(f"{srv.url}/live/new?scenario={SCENARIO}")
+        frame = page.frame_locator("#viewer")
+        frame.locator("canvas").first.wait_for(timeout=120_000)
+        canvas = time.perf_counter() - t0
+        frame.get_by_text("Play / pause").wait_for(timeout=120_000)
+        panel = time.perf_counter() - t0
+        b.close()
+    return canvas, panel
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--browser", action="store_true")
+    args = ap.parse_args()
+    serve, frames, canvases, panels = [], [], [], []
+    for _ in range(args.repeat):
+        with tempfile.TemporaryDirectory() as d:
+            t0 = time.perf_counter()
+            srv = LabServer(Path(d)).start()
+            serve.append(time.perf_counter() - t0)
+            try:
+                frames.append(asyncio.run(first_frame(srv)))
+                if args.browser:
+                    c, p = browser_load(srv)
+                    canvases.append(c)
+                    panels.append(p)
+            finally:
+                srv.stop()
+    med = statistics.median
+    print(f"attlab serve ready: median {med(serve):.2f} s (runs: {', '.join(f'{x:.2f}' for x in serve)})")
+    print(f"first live frame (API, from /live/new): median {med(frames):.2f} s")
+    if canvases:
+        print(f"browser: 3-D canvas after page load median {med(canvases):.2f} s, control panel {med(panels):.2f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
