@@ -4,7 +4,7 @@ A scenario names the plant, actuators, faults with onset times, sensors and nois
 disturbances, observer, controller (and the alternatives a user may switch to), reference,
 integrator, recorded signals, metrics, Monte Carlo dispersions, seed, timed events and the
 paper claims it carries. It is validated by :class:`Scenario`; ``attlab schema`` prints the
-JSON Schema. Files are YAML read with ``yaml.safe_load`` only.
+JSON Schema. Files are YAML read with a safe loader only (libyaml's ``CSafeLoader`` when PyYAML has it).
 
 Overrides and dispersions address fields by dotted path (``plant.initial.omega``,
 ``controller.kp``, ``faults.0.value``) on the document before validation, so that every
@@ -272,6 +272,8 @@ def read_document(path: str | Path, _depth: int = 0) -> dict:
 
 
 MAX_YAML_NODES = 200_000
+#: libyaml's safe loader when PyYAML was built with it (the same safe constructors, in C)
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 MAX_YAML_DEPTH = 40
 
 
@@ -280,7 +282,7 @@ def _check_yaml_shape(text: str, source: str) -> None:
     building any Python object from them: the document's size is counted as if every alias
     were expanded (shared nodes memoised, so the count itself stays cheap)."""
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        root = yaml.compose(text, Loader=_SAFE_LOADER)
     except yaml.YAMLError as e:
         raise ScenarioError(f"{source}: not valid YAML: {e}") from None
     if root is None:
@@ -322,7 +324,7 @@ def _read_yaml(path: str | Path) -> dict:
     text = p.read_text()
     _check_yaml_shape(text, str(path))
     try:
-        doc = yaml.safe_load(text)
+        doc = yaml.load(text, Loader=_SAFE_LOADER)  # a safe loader only
     except yaml.YAMLError as e:
         raise ScenarioError(f"{path}: not valid YAML: {e}") from None
     if not isinstance(doc, dict):

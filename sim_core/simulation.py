@@ -184,17 +184,28 @@ class Simulation:
         return {k[6:]: v for k, v in s.items() if k.startswith("plant.")}
 
     def _split(self, x: np.ndarray):
-        s = self.layout.unpack(x)
+        """Views of ``x`` grouped as (plant, actuator lag, observer, {controller: states})."""
+        if not hasattr(self, "_groups"):  # which block goes where, worked out once
+            self._groups = []
+            for k, sl in self.layout.slices.items():
+                group, _, rest = k.partition(".")
+                if group == "controller":
+                    name, _, rest = rest.partition(".")
+                    group = ("controller", name)
+                self._groups.append((group, rest, sl, self.layout.blocks[k]))
+        B = x.shape[0]
         plant, obs, ctrl = {}, {}, {n: {} for n in self.controllers}
-        lag = s.get("actuator.actuator_lag")
-        for k, v in s.items():
-            if k.startswith("plant."):
-                plant[k[6:]] = v
-            elif k.startswith("observer."):
-                obs[k[9:]] = v
-            elif k.startswith("controller."):
-                _, name, key = k.split(".", 2)
-                ctrl[name][key] = v
+        lag = None
+        for group, key, sl, shape in self._groups:
+            v = x[:, sl].reshape((B,) + shape)
+            if group == "plant":
+                plant[key] = v
+            elif group == "observer":
+                obs[key] = v
+            elif group == "actuator":
+                lag = v
+            else:
+                ctrl[group[1]][key] = v
         return plant, lag, obs, ctrl
 
     # ------------------------------------------------------------------ the closed loop
@@ -273,16 +284,16 @@ class Simulation:
             else:
                 sc = self.scenario.integrator
                 x_new, aux = solve_ivp_step(self._deriv, self.t, self.x, self.h, sc.rtol, sc.atol)
-            # project onto manifolds (unit quaternions)
-            parts = self.layout.unpack(x_new)
-            plant_new = self.plant.normalize({k[6:]: v for k, v in parts.items() if k.startswith("plant.")})
-            for k, v in plant_new.items():
-                parts[f"plant.{k}"] = v
+            # project onto manifolds (unit quaternions), written back into x_new
+            plant_v, _, obs_v, _ = self._split(x_new)
+            B = self.B
+            for k, v in self.plant.normalize(dict(plant_v)).items():
+                if v is not plant_v.get(k):
+                    x_new[:, self.layout.slices[f"plant.{k}"]] = np.reshape(v, (B, -1))
             if self.observer is not None:
-                obs_new = self.observer.normalize({k[9:]: v for k, v in parts.items() if k.startswith("observer.")})
-                for k, v in obs_new.items():
-                    parts[f"observer.{k}"] = v
-            x_new = self.layout.pack(parts, self.B)
+                for k, v in self.observer.normalize(dict(obs_v)).items():
+                    if v is not obs_v.get(k):
+                        x_new[:, self.layout.slices[f"observer.{k}"]] = np.reshape(v, (B, -1))
         self._check(x_new)
         x_new[self.frozen] = self.x[self.frozen]
         self.x = x_new

@@ -15,10 +15,11 @@ def euler321_from_quat(q: ArrayLike) -> NDArray[np.float64]:
     """``[ψ, θ, φ]`` (rad) of a unit quaternion; θ in ``[-π/2, π/2]``."""
     q = np.asarray(q, dtype=float)
     w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-    pitch = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
-    roll = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-    return np.stack([yaw, pitch, roll], -1)
+    out = np.empty(q.shape[:-1] + (3,))
+    out[..., 0] = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    out[..., 1] = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
+    out[..., 2] = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    return out
 
 
 def quat_from_euler321(angles: ArrayLike) -> NDArray[np.float64]:
@@ -27,12 +28,9 @@ def quat_from_euler321(angles: ArrayLike) -> NDArray[np.float64]:
     cy, sy = np.cos(a[..., 0]), np.sin(a[..., 0])
     cp, sp = np.cos(a[..., 1]), np.sin(a[..., 1])
     cr, sr = np.cos(a[..., 2]), np.sin(a[..., 2])
-    return np.stack(
-        [
-            cy * cp * cr + sy * sp * sr,
-            cy * cp * sr - sy * sp * cr,
-            cy * sp * cr + sy * cp * sr,
-            sy * cp * cr - cy * sp * sr,
-        ],
-        -1,
-    )
+    q = np.empty(a.shape[:-1] + (4,))
+    q[..., 0] = cy * cp * cr + sy * sp * sr
+    q[..., 1] = cy * cp * sr - sy * sp * cr
+    q[..., 2] = cy * sp * cr + sy * cp * sr
+    q[..., 3] = sy * cp * cr - cy * sp * sr
+    return q

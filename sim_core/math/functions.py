@@ -12,6 +12,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 
+def broadcast_shape(a: tuple[int, ...], b: tuple[int, ...]) -> tuple[int, ...]:
+    """``np.broadcast_shapes`` with the common equal-shapes case answered first (it is on
+    the hot path of every product below and numpy's general version costs microseconds)."""
+    return a if a == b else np.broadcast_shapes(a, b)
+
+
 def sign0(x: ArrayLike) -> NDArray[np.float64]:
     """Sign with sign(0) = 0 (numpy's own ``sign`` already does this; named for clarity)."""
     return np.sign(x)
@@ -44,4 +50,8 @@ def cross(a: ArrayLike, b: ArrayLike) -> NDArray[np.float64]:
     b = np.asarray(b, dtype=float)
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], -1)
+    out = np.empty(broadcast_shape(a.shape, b.shape))
+    out[..., 0] = a1 * b2 - a2 * b1
+    out[..., 1] = a2 * b0 - a0 * b2
+    out[..., 2] = a0 * b1 - a1 * b0
+    return out

@@ -15,9 +15,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from sim_core.math.functions import cross  # noqa: E402
+from sim_core.math.functions import broadcast_shape, cross  # noqa: E402
 
 _EPS = 1e-12
+
 
 
 def pure(v: ArrayLike) -> NDArray[np.float64]:
@@ -32,15 +33,12 @@ def quat_multiply(p: ArrayLike, q: ArrayLike) -> NDArray[np.float64]:
     q = np.asarray(q, dtype=float)
     p0, p1, p2, p3 = p[..., 0], p[..., 1], p[..., 2], p[..., 3]
     q0, q1, q2, q3 = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    return np.stack(
-        [
-            p0 * q0 - p1 * q1 - p2 * q2 - p3 * q3,
-            p0 * q1 + q0 * p1 + p2 * q3 - p3 * q2,
-            p0 * q2 + q0 * p2 + p3 * q1 - p1 * q3,
-            p0 * q3 + q0 * p3 + p1 * q2 - p2 * q1,
-        ],
-        -1,
-    )
+    out = np.empty(broadcast_shape(p.shape, q.shape))  # filled in place: np.stack costs more than the math
+    out[..., 0] = p0 * q0 - p1 * q1 - p2 * q2 - p3 * q3
+    out[..., 1] = p0 * q1 + q0 * p1 + p2 * q3 - p3 * q2
+    out[..., 2] = p0 * q2 + q0 * p2 + p3 * q1 - p1 * q3
+    out[..., 3] = p0 * q3 + q0 * p3 + p1 * q2 - p2 * q1
+    return out
 
 
 def quat_conjugate(q: ArrayLike) -> NDArray[np.float64]:
@@ -114,8 +112,17 @@ def quat_angle(q: ArrayLike) -> NDArray[np.float64]:
 
 
 def quat_kinematics(q: ArrayLike, omega: ArrayLike) -> NDArray[np.float64]:
-    """``q̇ = ½ q ⊗ [0, ω]`` (seed-000 eq. 7)."""
-    return 0.5 * quat_multiply(q, pure(omega))
+    """``q̇ = ½ q ⊗ [0, ω] = ½ [-q_vᵀω, q0 ω + q_v × ω]`` (seed-000 eq. 7)."""
+    q = np.asarray(q, dtype=float)
+    w = np.asarray(omega, dtype=float)
+    q0, q1, q2, q3 = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    w1, w2, w3 = w[..., 0], w[..., 1], w[..., 2]
+    out = np.empty(broadcast_shape(q.shape, w.shape[:-1] + (4,)))
+    out[..., 0] = -0.5 * (q1 * w1 + q2 * w2 + q3 * w3)
+    out[..., 1] = 0.5 * (q0 * w1 + q2 * w3 - q3 * w2)
+    out[..., 2] = 0.5 * (q0 * w2 + q3 * w1 - q1 * w3)
+    out[..., 3] = 0.5 * (q0 * w3 + q1 * w2 - q2 * w1)
+    return out
 
 
 def quat_from_scalar_last(q: ArrayLike) -> NDArray[np.float64]:

@@ -14,11 +14,12 @@ from numpy.typing import ArrayLike, NDArray
 def skew(a: ArrayLike) -> NDArray[np.float64]:
     """Cross-product matrix ``S(a)``, shape ``(..., 3, 3)``."""
     a = np.asarray(a, dtype=float)
-    z = np.zeros(a.shape[:-1])
     x, y, w = a[..., 0], a[..., 1], a[..., 2]
-    return np.stack(
-        [np.stack([z, -w, y], -1), np.stack([w, z, -x], -1), np.stack([-y, x, z], -1)], -2
-    )
+    S = np.zeros(a.shape[:-1] + (3, 3))
+    S[..., 0, 1], S[..., 0, 2] = -w, y
+    S[..., 1, 0], S[..., 1, 2] = w, -x
+    S[..., 2, 0], S[..., 2, 1] = -y, x
+    return S
 
 
 def dcm_from_quat(q: ArrayLike) -> NDArray[np.float64]:

@@ -21,6 +21,7 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.math import quat_from_euler321
+from sim_core.math.functions import broadcast_shape
 from sim_core.plants._base import Plant
 from sim_core.registry import ComponentParams, register
 from sim_core.stacking import stack
@@ -92,7 +93,11 @@ def gyroscopic(omega: np.ndarray, Jd: np.ndarray) -> np.ndarray:
     """g(ω) of eqs. (37)/(40): ``[(J2-J3)/J1 qr, (J3-J1)/J2 rp, (J1-J2)/J3 pq]``."""
     J1, J2, J3 = Jd[..., 0], Jd[..., 1], Jd[..., 2]
     p, q, r = omega[..., 0], omega[..., 1], omega[..., 2]
-    return np.stack([(J2 - J3) / J1 * q * r, (J3 - J1) / J2 * r * p, (J1 - J2) / J3 * p * q], -1)
+    out = np.empty(broadcast_shape(omega.shape, Jd.shape))
+    out[..., 0] = (J2 - J3) / J1 * q * r
+    out[..., 1] = (J3 - J1) / J2 * r * p
+    out[..., 2] = (J1 - J2) / J3 * p * q
+    return out
 
 
 @register("plant")
