@@ -64,6 +64,7 @@ class _LazyProgress:
 
 def _cmd_run(args) -> int:
     from sim_core.scenario import ScenarioError, apply_overrides, parse_override, read_document
+    from sim_core.batch import run_batch
     from sim_core.simulation import Simulation
 
     from attlab.output import write_all
@@ -75,13 +76,13 @@ def _cmd_run(args) -> int:
         doc = apply_overrides(doc, overrides, str(path))
         if args.members < 1:
             raise ScenarioError(f"--members: expected a whole number >= 1, got {args.members}")
-        sim = Simulation.from_document(doc, members=args.members, seed=args.seed, source=str(path))
+        name = Simulation.from_document(doc, members=1, seed=args.seed, source=str(path), disperse=False).scenario.name
     except ScenarioError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    prog = _LazyProgress(sim.scenario.name, enabled=sys.stderr.isatty() or not args.json)
-    try:
-        result = sim.run(progress=prog)
+    prog = _LazyProgress(name, enabled=sys.stderr.isatty() or not args.json)
+    try:  # large batches run in member chunks (sim_core/batch.py), merged into one result
+        result = run_batch(doc, args.members, seed=args.seed, source=str(path), progress=prog)
     except ScenarioError as e:
         prog.close()
         print(f"error: {e}", file=sys.stderr)

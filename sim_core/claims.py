@@ -18,9 +18,9 @@ from typing import Any
 
 import numpy as np
 
+from sim_core.batch import run_batch
 from sim_core.result import Result
 from sim_core.scenario import Scenario, ScenarioError, validate, variant_document
-from sim_core.simulation import Simulation
 
 _TERM = r"[A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z_][A-Za-z0-9_]*)?"
 _EXPR = re.compile(rf"^\s*({_TERM})\s*(?:([-/])\s*({_TERM}))?\s*$")
@@ -69,7 +69,7 @@ def run_variant(doc: dict, variant: str | None, source: str = "scenario", progre
     vdoc = variant_document(doc, variant)
     label = source if variant is None else f"{source} [{variant}]"
     n = int(vdoc.get("verify_members", 1))
-    return Simulation.from_document(vdoc, members=n, source=label).run(progress=progress)
+    return run_batch(vdoc, n, source=label, progress=progress)
 
 
 def value(results: dict[str | None, Result], expr: str, member: int = 0, aggregate: str = "member") -> float:

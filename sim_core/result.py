@@ -36,6 +36,22 @@ class Result:
     def n_members(self) -> int:
         return len(self.members)
 
+    @classmethod
+    def concatenate(cls, parts: list["Result"]) -> "Result":
+        """Member chunks of one run (same scenario, times and signals) as one Result."""
+        first = parts[0]
+        return cls(
+            scenario=first.scenario,
+            t=first.t,
+            signals={k: np.concatenate([p.signals[k] for p in parts], axis=0) for k in first.signals},
+            metrics={k: np.concatenate([p.metrics[k] for p in parts], axis=0) for k in first.metrics},
+            events=list(first.events),
+            members=[m for p in parts for m in p.members],
+            member_offset=first.member_offset,
+            wall_time=sum(p.wall_time for p in parts),
+            steps=first.steps,
+        )
+
     def final(self, name: str) -> np.ndarray:
         return self.signals[name][:, -1]
 

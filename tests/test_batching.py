@@ -41,3 +41,18 @@ def test_single_run_is_nominal(scenario_doc):
     doc = scenario_doc("peers/basilisk_mrp_feedback")
     sim = Simulation.from_document(doc)
     np.testing.assert_allclose(sim.layout_plant(sim.x)["omega"][0], [0.01, -0.01, 0.005])
+
+
+def test_chunked_batch_is_the_same_as_one_batch(scenario_doc):
+    """sim_core.batch runs big batches in member chunks; members draw their own dispersions,
+    so chunks of 3 give exactly what one batch of 8 gives."""
+    from sim_core.batch import run_batch
+
+    doc = apply_overrides(scenario_doc("demos/quadrotor_step"), {"integrator.duration": 0.5})
+    whole = Simulation.from_document(doc, members=8).run()
+    chunked = run_batch(doc, 8, chunk_members=3)
+    assert chunked.n_members == 8
+    for k, v in whole.signals.items():
+        np.testing.assert_array_equal(chunked.signals[k], v)
+    for k, v in whole.metrics.items():
+        np.testing.assert_array_equal(chunked.metrics[k], v)

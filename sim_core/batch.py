@@ -1,0 +1,56 @@
+"""Large Monte Carlo batches run as consecutive member chunks, merged into one Result.
+
+One batched integration is fastest while its arrays stay in cache: throughput per member
+rises from 100 to about 10,000 members and falls beyond (bench/bench_scaling.py). The
+recording also grows with members × samples × signals. :func:`run_batch` therefore runs
+members ``0 .. N-1`` in chunks of at most ``chunk_members`` (default: 10,000, fewer when the
+recorded signals of a chunk would pass ``max_record_bytes``), each a Simulation with its own
+``member_offset``; since every member draws its dispersions and noise from its own
+counter-based stream, the merged result is the same as one batch of N.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Callable
+
+import numpy as np
+
+from sim_core.result import Result
+from sim_core.simulation import Simulation
+
+CHUNK_MEMBERS = 10_000
+MAX_RECORD_BYTES = 2 * 1024**3
+
+
+def chunk_size(sim: Simulation, members: int, chunk_members: int | None = None,
+               max_record_bytes: int = MAX_RECORD_BYTES) -> int:
+    """Members per chunk for a run of ``members`` like ``sim`` (one member is enough)."""
+    size = chunk_members or CHUNK_MEMBERS
+    names = sim.scenario.record
+    sig = sim.signals_now()
+    keep = [n for n in (names if names is not None else sig) if n in sig]
+    per_sample = sum(int(np.prod(sig[n].shape[1:], dtype=int)) for n in keep) * 8
+    samples = sim.n_steps // sim.record_every + 2
+    per_member = max(1, per_sample * samples)
+    return int(max(1, min(size, members, max_record_bytes // per_member)))
+
+
+def run_batch(doc: dict, members: int, seed: int | None = None, source: str = "scenario",
+              chunk_members: int | None = None, progress: Callable[[float], None] | None = None) -> Result:
+    """Members ``0 .. members-1`` of ``doc``, chunked; the same result as one batch."""
+    probe = Simulation.from_document(doc, members=1, seed=seed, source=source, disperse=members > 1)
+    size = chunk_size(probe, members, chunk_members)
+    if size >= members:
+        return Simulation.from_document(doc, members=members, seed=seed, source=source).run(progress=progress)
+    t0 = time.perf_counter()
+    parts: list[Result] = []
+    for start in range(0, members, size):
+        n = min(size, members - start)
+        sim = Simulation.from_document(doc, members=n, seed=seed, member_offset=start, source=source, disperse=True)
+        done = start / members
+        parts.append(sim.run(progress=None if progress is None else (lambda f, d=done, w=n / members: progress(d + f * w))))
+    merged = Result.concatenate(parts)  # wall_time: the chunks' runs; info: with their set-up
+    merged.info["wall_with_setup"] = time.perf_counter() - t0
+    merged.info["chunks"] = len(parts)
+    return merged
