@@ -171,6 +171,15 @@ def test_moderate_grid_converges_without_overshoot(scenario_doc):
     assert res.metrics["settle_1deg"].max() <= 1.7
     assert res.metrics["crossing"].max() <= 0.01 * DEG
     assert res.metrics["max_euler_rate"].max() < 45 * DEG
+    # research §3.3: once settled, the printed χ3 term is a relay ±1/τ in ν̂̇1, i.e. a torque
+    # square wave of amplitude J_i c2²/τ (0.73, 0.81, 1.43 N·m): its RMS, per axis
+    # (member 4 starts exactly at rest at zero, where e_f stays exactly 0 and sig^0(0) = 0)
+    late = res.t > 1.8
+    moving = np.arange(9) != 4
+    rms = np.sqrt(np.mean(res.signals["torque"][moving][:, late] ** 2, axis=1))
+    predicted = np.array([0.0119, 0.0131, 0.0232]) * (45 * DEG) ** 2 / 0.01
+    np.testing.assert_allclose(rms, np.broadcast_to(predicted, rms.shape), rtol=0.05)
+    assert np.all(res.signals["torque"][4] == 0.0)
 
 
 def test_fig2_draws_every_member_with_the_bounds(corners, tmp_path):
