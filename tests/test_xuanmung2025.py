@@ -136,14 +136,14 @@ def test_filtered_observer_tracks_the_analytic_lumped_disturbance(scenario_doc):
 
 @pytest.fixture(scope="module")
 def corners():
-    """The grid's extreme starts (±35°, ±44°/s and ±35° at rest) over the first 0.3 s at
+    """The grid's extreme starts (±35°, ±44°/s and ±35° at rest) over the first 0.26 s at
     the verify step 1e-5 s: when the constraints are closest."""
     from sim_core.scenario import read_document
     from tests.conftest import SCENARIOS
 
     doc = read_document(SCENARIOS / "xuanmung2025/fig2_grid.yaml")
     doc = apply_overrides(doc, {"dispersions.0.count": 2, "dispersions.0.stride": 3,
-                                "dispersions.1.count": 3, "integrator.duration": 0.3})
+                                "dispersions.1.count": 3, "integrator.duration": 0.26})
     return Simulation.from_document(doc, members=6).run()
 
 

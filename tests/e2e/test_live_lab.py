@@ -60,7 +60,6 @@ def test_gallery_lists_every_scenario(page, lab):
     ("hu2011/stuck_case_i", "thrusters_hu2011"),
     ("mehrabian2015/heterogeneous", "formation_mehrabian2015"),
     ("dong2016/dff", "chaser_dong2016"),
-    ("xuanmung2025/flight_step", "quadrotor_xuanmung2025"),
 ])
 def test_live_scenario_renders(page, lab, scenario, kind):
     from PIL import Image
@@ -151,9 +150,16 @@ def test_panel_fault_controller_share_and_presenter(page, browser, lab):
 def test_xuanmung2025_panel_switches_law_options_observer_and_rotor_fault(page, lab):
     """Seed-001 live: its χ3 rule, observer and stuck-rotor switches in the panel act on the run,
     and its own signals (Euler rates, d̂, e_f) stream in the frames."""
+    from PIL import Image
+
     sid, token, frame = open_live(page, lab, "xuanmung2025/flight_step")
     frame.get_by_label("rotor2_stuck (stuck)").wait_for(timeout=VIEW_TIMEOUT)
     wait_for(lambda: state(lab, sid)["t"] > 0.6, what="the run to pass the fault onset")
+    png = frame.locator("canvas").first.screenshot()
+    ARTIFACTS.mkdir(exist_ok=True)
+    (ARTIFACTS / "quadrotor_xuanmung2025.png").write_bytes(png)
+    img = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=float)
+    assert img.std() > 10.0 and len(np.unique(img.reshape(-1, 3), axis=0)) > 50  # the quadrotor is drawn
     sig = state(lab, sid)["signals"]
     assert {"euler_rate", "disturbance_hat", "filter_error", "rotor_thrust"} <= set(sig)
 
