@@ -511,12 +511,14 @@ class Simulation:
             at_end = self.k >= self.n_steps
             if at_end:
                 self._rec_t = self.t
-                sig = self.signals_now()
+                with np.errstate(all="ignore"):
+                    sig = self.signals_now()
             elif frozen_sig is not None or self.frozen.all():
                 # every member has diverged and is frozen: the rest of the run repeats its last
                 # state without integrating (a diverged batch costs no more than its divergence)
                 if frozen_sig is None:
-                    frozen_sig = {k: np.array(v) for k, v in self.signals_now().items()}
+                    with np.errstate(all="ignore"):  # diverged members' signals are inf/nan by design
+                        frozen_sig = {k: np.array(v) for k, v in self.signals_now().items()}
                 self._rec_t = self.t
                 sig = frozen_sig if self.k % self.record_every == 0 else None
                 self.k += 1

@@ -142,7 +142,9 @@ def corners():
     from tests.conftest import SCENARIOS
 
     doc = read_document(SCENARIOS / "xuanmung2025/fig2_grid.yaml")
-    doc = apply_overrides(doc, {"dispersions.0.count": 2, "dispersions.0.stride": 3,
+    doc = apply_overrides(doc, {"plant.initial.euler_deg": [0, 0, 0], "plant.initial.euler_rate_deg": [0, 0, 0],
+                                "dispersions.0.low": -35, "dispersions.0.high": 35, "dispersions.0.count": 2,
+                                "dispersions.0.stride": 3, "dispersions.1.low": -44, "dispersions.1.high": 44,
                                 "dispersions.1.count": 3, "integrator.duration": 0.26})
     return Simulation.from_document(doc, members=6).run()
 
@@ -164,6 +166,7 @@ def test_moderate_grid_converges_without_overshoot(scenario_doc):
     """A 3 x 3 grid (±25°, ±30°/s) at 1e-4 s, which the research notes found fine away from
     the bounds: every member inside 1° by 1.7 s and never past zero by more than 0.01°."""
     doc = apply_overrides(scenario_doc("xuanmung2025/fig2_grid"), {
+        "plant.initial.euler_deg": [0, 0, 0], "plant.initial.euler_rate_deg": [0, 0, 0],
         "dispersions.0.low": -25, "dispersions.0.high": 25, "dispersions.0.count": 3, "dispersions.0.stride": 3,
         "dispersions.1.low": -30, "dispersions.1.high": 30, "dispersions.1.count": 3,
         "integrator.step": 1e-4, "integrator.duration": 2.0, "integrator.record_every": 10})

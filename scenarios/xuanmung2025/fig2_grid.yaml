@@ -5,18 +5,19 @@ description: >
   345 initial conditions, attitudes -35…35° (15 levels) × Euler rates -44…44°/s (23 levels),
   the grid of the research notes with its corners, run as one batch. Member i starts at
   Θ = a·(1, -1, 1), Θ̇ = r·(1, 1, -1) with a = level i // 23, r = level i mod 23, so the three
-  axes cover (a, r), (-a, r) and (a, -r). The observer takes η̇2 exactly (the research
+  axes cover (a, r), (-a, r) and (a, -r); a single run (and the live lab) starts at the
+  corner a = 35°, r = 44°/s. The observer takes η̇2 exactly (the research
   notes' ideal loop): with the delayed derivative, near-constraint starts fail (research
   §10 item 6). Step 1e-5 s, needed near the constraints (1e-4 violates them).
-plant:
-  initial: {euler_deg: [0, 0, 0], euler_rate_deg: [0, 0, 0]}
+plant:   # the nominal (single, live) run is the hardest corner; the grid offsets reach the rest
+  initial: {euler_deg: [35, -35, 35], euler_rate_deg: [44, 44, -44]}
 observer: {derivative: exact}
 integrator: {method: rk4, step: 1.0e-5, duration: 3.0, record_every: 100}
 record: [euler, euler_rate, euler_error, omega, torque, filter_error]
 verify_members: 345
 dispersions:
-  - {path: plant.initial.euler_deg, distribution: grid, low: -35, high: 35, count: 15, stride: 23, scale: [1, -1, 1]}
-  - {path: plant.initial.euler_rate_deg, distribution: grid, low: -44, high: 44, count: 23, stride: 1, scale: [1, 1, -1]}
+  - {path: plant.initial.euler_deg, distribution: grid, low: -70, high: 0, count: 15, stride: 23, scale: [1, -1, 1]}
+  - {path: plant.initial.euler_rate_deg, distribution: grid, low: -88, high: 0, count: 23, stride: 1, scale: [1, 1, -1]}
 figures:
   - {id: "Fig. 2a", title: "Attitudes from the 345 initial conditions (±36° bounds)", signal: euler, all_members: true,
      scale: 57.29577951308232, bands: [36.0], ylabel: "Θ (deg)"}
