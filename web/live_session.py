@@ -21,6 +21,8 @@ import numpy as np
 FRAME_HZ = 30.0
 SEND_EVERY = 1  # every frame (30 Hz) goes to the manager and on to WebSocket clients
 MAX_STEPS_PER_TICK = 5000
+STEP_CHUNK = 16  # steps between checks of the budget
+TICK_BUDGET = 0.025  # s of simulation per 1/30 s frame at most
 FRAME_SIGNALS = ("q", "omega", "wheel_speed", "euler", "p", "v", "torque", "force", "rotor_thrust", "command",
                  "actuator_before_faults", "actuator_output", "attitude_error_angle", "omega_hat", "omega_error",
                  "euler_rate", "disturbance_hat", "filter_error")
@@ -134,14 +136,22 @@ class LiveSession:
         return (self.sim.k - k0) * self.sim.h
 
     def tick(self, wall_dt: float) -> float:
+        """Advance by the wall time elapsed (times the speed), within a compute budget per
+        frame: a scenario slower than real time falls behind instead of freezing the loop."""
         with self.lock:
             if not self.playing:
                 return 0.0
             self.acc += self.speed * wall_dt
-            n = int(self.acc / self.sim.h + 1e-9)
-            n = min(n, MAX_STEPS_PER_TICK)
-            self.acc = min(self.acc - n * self.sim.h, self.sim.h * MAX_STEPS_PER_TICK)
-            return self._advance(n) if n else 0.0
+            n = min(int(self.acc / self.sim.h + 1e-9), MAX_STEPS_PER_TICK)
+            t0, done, dt_sim = time.perf_counter(), 0, 0.0
+            while done < n and self.playing:
+                k = min(STEP_CHUNK, n - done)
+                dt_sim += self._advance(k)
+                done += k
+                if time.perf_counter() - t0 > TICK_BUDGET:
+                    break
+            self.acc = min(self.acc - done * self.sim.h, self.sim.h * MAX_STEPS_PER_TICK)
+            return dt_sim
 
     def frame(self) -> dict:
         sig = self.sim.signals_now()
