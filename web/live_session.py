@@ -153,8 +153,8 @@ class LiveSession:
             self.acc = min(self.acc - done * self.sim.h, self.sim.h * MAX_STEPS_PER_TICK)
             return dt_sim
 
-    def frame(self) -> dict:
-        sig = self.sim.signals_now()
+    def frame(self, sig: dict | None = None) -> dict:
+        sig = self.sim.signals_now() if sig is None else sig
         m = self.sim.status[0]
         return {
             "type": "frame",
@@ -171,9 +171,9 @@ class LiveSession:
             "clients": self.clients(),
         }
 
-    def render(self, dt_sim: float, draw_plots: bool) -> None:
+    def render(self, dt_sim: float, draw_plots: bool, sig: dict | None = None) -> None:
         with self.lock:
-            sig = self.sim.signals_now()
+            sig = self.sim.signals_now() if sig is None else sig
             t, status = self.sim.t, self.status
         for srv, scene, plots in zip(self.servers, self.scenes, self.plots):
             plots.push(t, sig)
@@ -197,10 +197,12 @@ class LiveSession:
             now = time.perf_counter()
             dt_sim = self.tick(now - last)
             last = now
-            self.render(dt_sim, draw_plots=(k % 3 == 0))
+            with self.lock:  # one evaluation of the signals serves the scene, the plots and the frame
+                sig = self.sim.signals_now()
+            self.render(dt_sim, draw_plots=(k % 3 == 0), sig=sig)
             if k % SEND_EVERY == 0 and self.conn is not None:
                 with self.lock:
-                    self._send(self.frame())
+                    self._send(self.frame(sig))
             k += 1
             time.sleep(max(0.0, period - (time.perf_counter() - now)))
 
