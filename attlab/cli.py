@@ -63,9 +63,8 @@ class _LazyProgress:
 
 
 def _cmd_run(args) -> int:
-    from sim_core.scenario import ScenarioError, apply_overrides, parse_override, read_document
     from sim_core.batch import run_batch
-    from sim_core.simulation import Simulation
+    from sim_core.scenario import ScenarioError, apply_overrides, parse_override, read_document, validate
 
     from attlab.output import write_all
 
@@ -76,7 +75,7 @@ def _cmd_run(args) -> int:
         doc = apply_overrides(doc, overrides, str(path))
         if args.members < 1:
             raise ScenarioError(f"--members: expected a whole number >= 1, got {args.members}")
-        name = Simulation.from_document(doc, members=1, seed=args.seed, source=str(path), disperse=False).scenario.name
+        name = validate(doc, str(path)).name
     except ScenarioError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

@@ -39,6 +39,8 @@ def chunk_size(sim: Simulation, members: int, chunk_members: int | None = None,
 def run_batch(doc: dict, members: int, seed: int | None = None, source: str = "scenario",
               chunk_members: int | None = None, progress: Callable[[float], None] | None = None) -> Result:
     """Members ``0 .. members-1`` of ``doc``, chunked; the same result as one batch."""
+    if members == 1:
+        return Simulation.from_document(doc, members=1, seed=seed, source=source).run(progress=progress)
     probe = Simulation.from_document(doc, members=1, seed=seed, source=source, disperse=members > 1)
     size = chunk_size(probe, members, chunk_members)
     if size >= members:

@@ -44,13 +44,17 @@ def scalar_series(x: np.ndarray, component: int | None = None, agent: int | None
     return np.sqrt(np.sum(flat**2, axis=-1))
 
 
-def crossing(x: np.ndarray) -> np.ndarray:
-    """Largest excursion past zero against the initial sign, in the signal's units, worst
-    component: ``max_c max_t(-sgn(x_c(0)) x_c(t))`` floored at 0 (components starting at 0
-    count as not crossing)."""
+def _excursion(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per component ``(B, C)``: ``max(0, max_t(-sgn(x_c(0)) x_c(t)))`` and ``|x_c(0)|``
+    (a component starting at 0 has no excursion)."""
     x = x.reshape(x.shape[0], x.shape[1], -1)
-    over = np.max(-np.sign(x[:, :1, :]) * x, axis=1)
-    return np.maximum(over, 0.0).max(axis=1)
+    x0 = x[:, :1, :]
+    return np.maximum(np.max(-np.sign(x0) * x, axis=1), 0.0), np.abs(x0[:, 0, :])
+
+
+def crossing(x: np.ndarray) -> np.ndarray:
+    """Largest excursion past zero against the initial sign, in the signal's units, worst component."""
+    return _excursion(x)[0].max(axis=1)
 
 
 def settling_time(y: np.ndarray, t: np.ndarray, threshold: float) -> np.ndarray:
@@ -73,12 +77,8 @@ def final_window(t: np.ndarray, window: float | None) -> np.ndarray:
 
 
 def overshoot(x: np.ndarray) -> np.ndarray:
-    x = x.reshape(x.shape[0], x.shape[1], -1)
-    x0 = x[:, :1, :]
-    s = np.sign(x0)
-    over = np.max(-s * x, axis=1)  # (B, C)
-    mag = np.abs(x0[:, 0, :])
-    ratio = np.where(mag > 1e-12, np.maximum(over, 0.0) / np.where(mag > 1e-12, mag, 1.0), 0.0)
+    over, mag = _excursion(x)
+    ratio = np.where(mag > 1e-12, over / np.where(mag > 1e-12, mag, 1.0), 0.0)
     return ratio.max(axis=1)
 
 

@@ -272,9 +272,9 @@ def read_document(path: str | Path, _depth: int = 0) -> dict:
 
 
 MAX_YAML_NODES = 200_000
+MAX_YAML_DEPTH = 40
 #: libyaml's safe loader when PyYAML was built with it (the same safe constructors, in C)
 _SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-MAX_YAML_DEPTH = 40
 
 
 def _check_yaml_shape(text: str, source: str) -> None:

@@ -132,6 +132,14 @@ class Simulation:
             for k, v in c.state_shapes().items():
                 blocks[f"controller.{name}.{k}"] = v
         self.layout = StateLayout(blocks)
+        # which block goes where in _split: (group, key, slice, shape), worked out once
+        self._groups = []
+        for k, sl in self.layout.slices.items():
+            group, _, rest = k.partition(".")
+            if group == "controller":
+                name, _, rest = rest.partition(".")
+                group = ("controller", name)
+            self._groups.append((group, rest, sl, self.layout.blocks[k]))
         self.limit = sc.divergence_limit
         self.timed_events = sorted(((e.t, e.path, e.value) for e in sc.events), key=lambda e: e[0])
 
@@ -185,14 +193,6 @@ class Simulation:
 
     def _split(self, x: np.ndarray):
         """Views of ``x`` grouped as (plant, actuator lag, observer, {controller: states})."""
-        if not hasattr(self, "_groups"):  # which block goes where, worked out once
-            self._groups = []
-            for k, sl in self.layout.slices.items():
-                group, _, rest = k.partition(".")
-                if group == "controller":
-                    name, _, rest = rest.partition(".")
-                    group = ("controller", name)
-                self._groups.append((group, rest, sl, self.layout.blocks[k]))
         B = x.shape[0]
         plant, obs, ctrl = {}, {}, {n: {} for n in self.controllers}
         lag = None
@@ -226,9 +226,6 @@ class Simulation:
             meas["q"] = self.att_noise.apply(truth["q"], self._held["noise_q"])
         if self.gyro is not None and "omega" in truth:
             meas["omega"] = self.gyro.apply(truth["omega"], self._held["noise_w"])
-        if self.att_noise is not None or self.gyro is not None:  # caches derived from the true state
-            for k in [k for k in meas if k.startswith("_")]:
-                del meas[k]
         est = {}
         if self.observer is not None:
             est = self.observer.estimate(obs_states, meas)

@@ -17,6 +17,12 @@ def stack(params: Sequence[BaseModel], name: str, dtype: type = float) -> np.nda
     return np.asarray([getattr(p, name) for p in params], dtype=dtype)
 
 
+def columns(params: Sequence[BaseModel], *names: str) -> tuple[np.ndarray, ...]:
+    """``(B, 1)`` arrays of scalar fields ``names``: per-member gains that broadcast over a
+    component axis (``(B, 3)`` vectors)."""
+    return tuple(stack(params, n)[:, None] for n in names)
+
+
 def common(params: Sequence[BaseModel], name: str) -> Any:
     """A field that must be the same for every member (structure, not numbers)."""
     first = getattr(params[0], name)

@@ -19,7 +19,6 @@ from typing import Any
 import numpy as np
 
 FRAME_HZ = 30.0
-SEND_EVERY = 1  # every frame (30 Hz) goes to the manager and on to WebSocket clients
 MAX_STEPS_PER_TICK = 5000
 STEP_CHUNK = 16  # steps between checks of the budget
 TICK_BUDGET = 0.025  # s of simulation per 1/30 s frame at most
@@ -171,9 +170,8 @@ class LiveSession:
             "clients": self.clients(),
         }
 
-    def render(self, dt_sim: float, draw_plots: bool, sig: dict | None = None) -> None:
+    def render(self, dt_sim: float, draw_plots: bool, sig: dict) -> None:
         with self.lock:
-            sig = self.sim.signals_now() if sig is None else sig
             t, status = self.sim.t, self.status
         for srv, scene, plots in zip(self.servers, self.scenes, self.plots):
             plots.push(t, sig)
@@ -200,7 +198,7 @@ class LiveSession:
             with self.lock:  # one evaluation of the signals serves the scene, the plots and the frame
                 sig = self.sim.signals_now()
             self.render(dt_sim, draw_plots=(k % 3 == 0), sig=sig)
-            if k % SEND_EVERY == 0 and self.conn is not None:
+            if self.conn is not None:  # every frame (30 Hz) goes on to the WebSocket clients
                 with self.lock:
                     self._send(self.frame(sig))
             k += 1

@@ -20,7 +20,6 @@ from sim_core.math.functions import broadcast_shape, cross  # noqa: E402
 _EPS = 1e-12
 
 
-
 def pure(v: ArrayLike) -> NDArray[np.float64]:
     """The pure quaternion ``[0, v]``."""
     v = np.asarray(v, dtype=float)

@@ -38,7 +38,7 @@ from sim_core.math import sig
 from sim_core.observers._base import Observer
 from sim_core.plants.quadrotor_attitude import gyroscopic, measured_euler_rate
 from sim_core.registry import ComponentParams, register
-from sim_core.stacking import stack
+from sim_core.stacking import columns, stack
 from sim_core.types import FiniteFloat, PosFloat
 
 
@@ -76,9 +76,8 @@ class FiniteTimeDisturbanceObserver(Observer):
 
     def __init__(self, params, plant):
         super().__init__(params, plant)
-        col = lambda k: stack(params, k)[:, None]  # noqa: E731  (per-member gains over the 3 axes)
-        self.alpha, self.lam, self.lam_p, self.lam_pp, self.gamma1, self.Tf = (
-            col(k) for k in ("alpha", "lam", "lam_p", "lam_pp", "gamma1", "derivative_time_constant"))
+        self.alpha, self.lam, self.lam_p, self.lam_pp, self.gamma1, self.Tf = columns(
+            params, "alpha", "lam", "lam_p", "lam_pp", "gamma1", "derivative_time_constant")
         self.exact = params[0].derivative == "exact"
         #: the Simulation adds the true external disturbance to the measurement as ``disturbance_true``
         self.needs_true_disturbance = self.exact

@@ -28,7 +28,7 @@ from sim_core.math import dcm_from_quat, quat_canonical, quat_conjugate, quat_ki
 from sim_core.math import cross, skew
 from sim_core.observers._base import Observer
 from sim_core.registry import ComponentParams, register
-from sim_core.stacking import stack
+from sim_core.stacking import columns
 from sim_core.types import PosFloat, Vector3
 
 
@@ -64,8 +64,7 @@ class FiniteTimeVelocityObserver(Observer):
 
     def __init__(self, params, plant):
         super().__init__(params, plant)
-        col = lambda k: stack(params, k)[:, None]  # noqa: E731  (per-member gains, broadcast over axes)
-        self.g1, self.g2, self.g3, self.theta, self.alpha = (col(k) for k in ("gamma1", "gamma2", "gamma3", "theta", "alpha"))
+        self.g1, self.g2, self.g3, self.theta, self.alpha = columns(params, "gamma1", "gamma2", "gamma3", "theta", "alpha")
         self.alpha1 = 2.0 * self.alpha - 1.0
         self.w0 = np.asarray([p.omega_hat0 for p in params], dtype=float)
 

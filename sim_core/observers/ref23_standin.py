@@ -22,7 +22,7 @@ from sim_core.math import cross, mrp_from_quat, quat_error, sig
 from sim_core.math.mrp import mrp_B, mrp_B_dot
 from sim_core.observers._base import Observer
 from sim_core.registry import ComponentParams, register
-from sim_core.stacking import stack
+from sim_core.stacking import columns
 from sim_core.types import PosFloat, Vector3
 
 
@@ -43,8 +43,7 @@ class Ref23StandinObserver(Observer):
 
     def __init__(self, params, plant):
         super().__init__(params, plant)
-        col = lambda k: stack(params, k)[:, None]  # noqa: E731  (per-member gains, broadcast over axes)
-        self.theta, self.k1, self.k2, self.sig_exp = (col(k) for k in ("theta", "k1", "k2", "sigma"))
+        self.theta, self.k1, self.k2, self.sig_exp = columns(params, "theta", "k1", "k2", "sigma")
         self.w0 = np.asarray([p.omega_hat0 for p in params], dtype=float)
 
     def state_shapes(self):

@@ -82,11 +82,12 @@ def measured_euler_rate(meas: dict[str, np.ndarray]) -> tuple[np.ndarray, np.nda
     """``(W(Θ), Θ̇ = W(Θ)ω)`` of the measured Euler angles and rates, computed once per
     measurement dict (observer, law and torque mapping of one evaluation share it)."""
     cached = meas.get("_euler_rate_cache")
-    if cached is None:
+    # valid only for the very arrays it was made from (a sensor that adds noise replaces them)
+    if cached is None or cached[0] is not meas["euler"] or cached[1] is not meas["omega"]:
         W = euler_rate_matrix(meas["euler"])
-        cached = (W, np.einsum("bij,bj->bi", W, meas["omega"]))
+        cached = (meas["euler"], meas["omega"], W, np.einsum("bij,bj->bi", W, meas["omega"]))
         meas["_euler_rate_cache"] = cached
-    return cached
+    return cached[2], cached[3]
 
 
 def gyroscopic(omega: np.ndarray, Jd: np.ndarray) -> np.ndarray:
@@ -150,7 +151,7 @@ class QuadrotorAttitude(Plant):
             "omega": s["omega"],
             "euler_rate": rate,
             "q": quat_from_euler321(e[:, ::-1]),
-            "_euler_rate_cache": (W, rate),  # for measured_euler_rate; dropped when a sensor adds noise
+            "_euler_rate_cache": (e, s["omega"], W, rate),  # for measured_euler_rate
         }
 
     def input_signals(self, truth, u, d):
@@ -158,11 +159,10 @@ class QuadrotorAttitude(Plant):
         kinematic coupling ``Ṙ ω + R ω̇`` plus the external ``d_ω``; what the
         disturbance observer estimates."""
         w, theta, x2 = truth["omega"], truth["euler"], truth["euler_rate"]
-        tau = self.body_torque(u)
-        wdot = gyroscopic(w, self.Jd) + tau / self.Jd + d
+        model = gyroscopic(w, self.Jd) + self.body_torque(u) / self.Jd  # g(ω) + J⁻¹u
         x2dot = (np.einsum("bij,bj->bi", euler_rate_matrix_dot(theta, x2), w)
-                 + np.einsum("bij,bj->bi", euler_rate_matrix(theta), wdot))
-        return {"lumped_disturbance": x2dot - gyroscopic(w, self.Jd) - tau / self.Jd}
+                 + np.einsum("bij,bj->bi", euler_rate_matrix(theta), model + d))
+        return {"lumped_disturbance": x2dot - model}
 
     def control_signals(self, u):
         if self.M is not None:
