@@ -24,6 +24,7 @@ from typing import Any, Callable, Iterable
 
 import numpy as np
 
+from sim_core import compiled_loop
 from sim_core.actuators.chain import ActuatorChain
 from sim_core.actuators.faults import FaultSet
 from sim_core.disturbances.time_functions import Disturbance
@@ -39,6 +40,8 @@ from sim_core.sensors.rate_gyro import RateGyro
 from sim_core.state_layout import StateLayout
 
 MAIN = "main"
+#: recordings per compiled segment of a run (bounds the arrays the segment's signals need)
+_RECORD_BLOCK = 512
 
 
 class Simulation:
@@ -52,8 +55,12 @@ class Simulation:
         seed: int | None = None,
         member_offset: int = 0,
         member_scenarios: list[Scenario] | None = None,
+        compiled: bool = True,
     ):
         self.scenario = scenario
+        #: hand covered segments to the compiled closed loop (:mod:`sim_core.compiled_loop`);
+        #: False steps every step in Python through the same kernels (for comparisons)
+        self.compiled = compiled
         self.seed = scenario.seed if seed is None else int(seed)
         scs = member_scenarios if member_scenarios is not None else [scenario] * members
         self.B = len(scs)
@@ -74,6 +81,7 @@ class Simulation:
         member_offset: int = 0,
         source: str = "scenario",
         disperse: bool | None = None,
+        compiled: bool = True,
     ) -> "Simulation":
         """Members ``member_offset ..`` of the scenario ``doc``. Dispersions are drawn when
         ``disperse`` is true; by default only for batches (``members > 1``), so that a single
@@ -83,10 +91,10 @@ class Simulation:
         if disperse is None:
             disperse = members > 1
         if not base.dispersions or not disperse:
-            return cls(base, members=members, seed=seed, member_offset=member_offset)
+            return cls(base, members=members, seed=seed, member_offset=member_offset, compiled=compiled)
         docs = member_documents(doc, members, seed, member_offset)
         scs = [validate(d, f"{source} (member {member_offset + i})") for i, d in enumerate(docs)]
-        return cls(base, seed=seed, member_offset=member_offset, member_scenarios=scs)
+        return cls(base, seed=seed, member_offset=member_offset, member_scenarios=scs, compiled=compiled)
 
     # ------------------------------------------------------------------ construction
 
@@ -264,11 +272,36 @@ class Simulation:
                "u_plant": u_plant, "disturbance": d, "controller_states": ctrl_s[self.active]}
         return self.layout.pack(parts, self.B), aux
 
-    def _step_once(self) -> dict[str, Any]:
+    def _apply_due_events(self) -> None:
         while self._event_i < len(self.timed_events) and self.timed_events[self._event_i][0] <= self.t + 1e-9:
             _, path, value = self.timed_events[self._event_i]
             self._event_i += 1
             self.set_switch(path, value)
+
+    def _steps_before_next_event(self) -> int:
+        """Steps that can run before a timed event falls due (the event applies at the
+        start of the first step whose time reaches it)."""
+        if self._event_i >= len(self.timed_events):
+            return self.n_steps - self.k
+        t_e = self.timed_events[self._event_i][0]
+        k_e = int(np.ceil((t_e - 1e-9) / self.h - 1e-12))
+        while k_e * self.h < t_e - 1e-9:
+            k_e += 1
+        while k_e > 0 and (k_e - 1) * self.h >= t_e - 1e-9:
+            k_e -= 1
+        return max(0, min(k_e, self.n_steps) - self.k)
+
+    def _compiled_segment(self, limit: int) -> int:
+        """How many of the next ``limit`` steps may run compiled now (0: step in Python)."""
+        if not self.compiled or self.frozen.all():
+            return 0
+        self._apply_due_events()
+        if compiled_loop.not_covered(self) is not None:
+            return 0
+        return min(limit, self._steps_before_next_event())
+
+    def _step_once(self) -> dict[str, Any]:
+        self._apply_due_events()
         plant_s, lag, obs_s, ctrl_s = self._split(self.x)
         truth = self.plant.truth(plant_s)
         self._sample(self.t, truth)
@@ -307,15 +340,21 @@ class Simulation:
 
     def step(self, n: int = 1) -> None:
         """Advance ``n`` steps (not past the scenario's duration)."""
-        for _ in range(n):
-            if self.k >= self.n_steps:
-                return
-            self._aux = self._step_once()
+        end = min(self.k + n, self.n_steps)
+        while self.k < end:
+            m = self._compiled_segment(end - self.k)
+            if m > 0:
+                compiled_loop.advance(self, m, record=False)
+                self._aux = None
+            else:
+                self._aux = self._step_once()
 
     # ------------------------------------------------------------------ signals
 
-    def signals_now(self, aux: dict[str, Any] | None = None) -> dict[str, np.ndarray]:
-        """All recordable signals at the current state (or from a stage-1 ``aux``)."""
+    def signals_now(self, aux: dict[str, Any] | None = None, only: set[str] | None = None) -> dict[str, np.ndarray]:
+        """All recordable signals at the current state (or from a stage-1 ``aux``); with
+        ``only``, the derived attitude signals not in it are left out (they cost more than
+        the rest together on long compiled recordings)."""
         if aux is None:
             plant_s, lag, obs_s, ctrl_s = self._split(self.x)
             truth = self.plant.truth(plant_s)
@@ -357,9 +396,11 @@ class Simulation:
             qref = self.ref["q"] if sig["q"].ndim == 2 else self.ref["q"][:, None, :]
             qe = quat_error(sig["q"], qref)
             sig["attitude_error"] = qe
-            sig["attitude_error_angle"] = quat_angle(qe)
+            if only is None or "attitude_error_angle" in only:
+                sig["attitude_error_angle"] = quat_angle(qe)
             sig["attitude_error_vector"] = qe[..., 1:]
-            sig["euler321"] = euler321_from_quat(sig["q"])
+            if only is None or "euler321" in only:
+                sig["euler321"] = euler321_from_quat(sig["q"])
         if "euler" in sig:
             sig["euler_error"] = sig["euler"] - self.ref["euler"]
         if hasattr(self.plant, "n_agents"):  # synchronization errors against spacecraft 1 (seed-003 P3, P4)
@@ -503,41 +544,55 @@ class Simulation:
         times = np.empty(n_rec)
         r = 0
         report_every = max(1, self.n_steps // 200)
+        next_report = report_every
         frozen_sig = None
         while True:
             at_end = self.k >= self.n_steps
             if at_end:
-                self._rec_t = self.t
+                rec_t = np.array([self.t])
                 with np.errstate(all="ignore"):
-                    sig = self.signals_now()
+                    sig = {k: v[:, None] for k, v in self.signals_now().items()}
             elif frozen_sig is not None or self.frozen.all():
                 # every member has diverged and is frozen: the rest of the run repeats its last
                 # state without integrating (a diverged batch costs no more than its divergence)
                 if frozen_sig is None:
                     with np.errstate(all="ignore"):  # diverged members' signals are inf/nan by design
-                        frozen_sig = {k: np.array(v) for k, v in self.signals_now().items()}
-                self._rec_t = self.t
+                        frozen_sig = {k: np.array(v)[:, None] for k, v in self.signals_now().items()}
+                rec_t = np.array([self.t])
                 sig = frozen_sig if self.k % self.record_every == 0 else None
                 self.k += 1
                 self.t = self.k * self.h
+            elif (m := self._compiled_segment(min(self.n_steps - self.k, _RECORD_BLOCK * self.record_every))) > 0:
+                steps, X, U = compiled_loop.advance(self, m, record=True)
+                if len(steps):
+                    with np.errstate(all="ignore"):
+                        sig = self.signals_now(self._recorded_aux(X, U), only=set(names) if names else None)
+                    rec_t = steps * self.h
+                else:
+                    sig = None
             else:
                 aux = self._step_once_keep_t()
                 sig = self.signals_now(aux) if aux is not None else None
+                rec_t = np.array([self._rec_t])
+                if sig is not None:
+                    sig = {k: v[:, None] for k, v in sig.items()}
             if sig is not None:
                 if buf is None:
                     keep = names if names is not None else list(sig)
                     missing = [n for n in keep if n not in sig]
                     if missing:
                         raise ScenarioError(f"record: unknown signals {missing}; available: {sorted(sig)}")
-                    buf = {n: np.empty((self.B, n_rec) + sig[n].shape[1:]) for n in keep}
+                    buf = {n: np.empty((self.B, n_rec) + sig[n].shape[2:]) for n in keep}
+                R = len(rec_t)
                 for n, arr in buf.items():
-                    arr[:, r] = sig[n]
-                times[r] = self._rec_t
-                r += 1
+                    arr[:, r:r + R] = sig[n]
+                times[r:r + R] = rec_t
+                r += R
             if at_end:
                 break
-            if progress is not None and self.k % report_every == 0:
+            if progress is not None and self.k >= next_report:
                 progress(self.k / self.n_steps)
+                next_report = (self.k // report_every + 1) * report_every
         if progress is not None:
             progress(1.0)
         t = times[:r]
@@ -559,6 +614,19 @@ class Simulation:
             wall_time=_time.perf_counter() - t0,
             steps=self.k,
         )
+
+    def _recorded_aux(self, X: np.ndarray, U: np.ndarray) -> dict[str, Any]:
+        """The stage-1 signals of compiled recordings: states ``X`` (B, R, n_x) and
+        commands ``U`` (B, R, 3) on a time axis after the member axis (the covered chain
+        has no fault, lag or disturbance, so the rest follows from these)."""
+        B, R = X.shape[:2]
+        plant_s = {key: X[:, :, sl].reshape((B, R) + shape) for group, key, sl, shape in self._groups
+                   if group == "plant"}
+        truth = self.plant.truth(plant_s)
+        demand = self.chain.channels(U)
+        return {"truth": truth, "meas": dict(truth), "est": {}, "command": U, "delivered": demand,
+                "before_faults": demand, "u_plant": self.chain.to_plant(demand),
+                "disturbance": np.zeros((B, R) + self.plant.disturbance_shape), "controller_states": {}}
 
     def _step_once_keep_t(self):
         """One step; returns the stage-1 signals at the step's start time when that time is

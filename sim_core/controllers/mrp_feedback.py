@@ -9,12 +9,30 @@ from __future__ import annotations
 
 from typing import Literal
 
+import numpy as np
+
 from pydantic import Field
 
 from sim_core.controllers._base import Controller
-from sim_core.math import mrp_from_quat, quat_error
+from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.mrp import mrp_from_quat_into
+from sim_core.math.quaternion import quat_error_into
 from sim_core.registry import ComponentParams, register
 from sim_core.types import NonNegFloat
+
+
+@kernel
+def mrp_feedback_into(q, w, q_ref, w_ref, K, P, out, q_e):
+    """One member's ``u = -K σ_BR - P (ω - ω_r)`` into ``out`` (``q_e``: 4 values of scratch)."""
+    quat_error_into(q, q_ref, q_e)
+    mrp_from_quat_into(q_e, out)
+    for i in range(3):
+        out[i] = -K * out[i] - P * (w[i] - w_ref[i])
+
+
+@gufunc("(n),(m),(n),(m),(),()->(m)")
+def mrp_feedback(q, w, q_ref, w_ref, K, P, out):
+    mrp_feedback_into(q, w, q_ref, w_ref, K, P, out, np.empty(4))
 
 
 class MRPFeedbackParams(ComponentParams):
@@ -29,6 +47,9 @@ class MRPFeedback(Controller):
     plants = frozenset({"rigid_spacecraft"})
     description = "Basilisk mrpFeedback (no integral), u = -K σ - P ω"
 
+    #: the compiled closed loop's kernel and its gains in argument order
+    kernel = staticmethod(mrp_feedback_into)
+    kernel_gains = ("K", "P")
+
     def command(self, t, meas, ref, states):
-        sigma = mrp_from_quat(quat_error(meas["q"], ref["q"]))
-        return -self.g("K") * sigma - self.g("P") * (meas["omega"] - ref["omega"])
+        return mrp_feedback(meas["q"], meas["omega"], ref["q"], ref["omega"], self.g("K", 0), self.g("P", 0))

@@ -11,6 +11,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from sim_core.math.compiled import elementwise, gufunc, kernel
+
 
 def broadcast_shape(a: tuple[int, ...], b: tuple[int, ...]) -> tuple[int, ...]:
     """``np.broadcast_shapes`` with the common equal-shapes case answered first (it is on
@@ -29,13 +31,25 @@ def sig(x: ArrayLike, a: ArrayLike) -> NDArray[np.float64]:
     return np.abs(x) ** a * np.sign(x)
 
 
+@kernel
+def clip_scalar(x: float, limit: float) -> float:
+    """``clip(x, -limit, limit)`` of one number (nan stays nan)."""
+    if x > limit:
+        return limit
+    if x < -limit:
+        return -limit
+    return x
+
+
+_clip = elementwise(2)(clip_scalar)
+
+
 def saturate(x: ArrayLike, limit: ArrayLike | None) -> NDArray[np.float64]:
     """Per-axis saturation ``clip(x, -limit, limit)``; ``limit=None`` passes ``x`` through."""
     x = np.asarray(x, dtype=float)
     if limit is None:
         return x
-    limit = np.asarray(limit, dtype=float)
-    return np.clip(x, -limit, limit)
+    return _clip(x, limit)
 
 
 def sat_linear(x: ArrayLike, limit: ArrayLike, slope: ArrayLike = 1.0) -> NDArray[np.float64]:
@@ -43,15 +57,15 @@ def sat_linear(x: ArrayLike, limit: ArrayLike, slope: ArrayLike = 1.0) -> NDArra
     return saturate(np.asarray(slope, dtype=float) * np.asarray(x, dtype=float), limit)
 
 
-def cross(a: ArrayLike, b: ArrayLike) -> NDArray[np.float64]:
-    """``a × b`` over the last axis (written out: ``np.cross`` spends most of its time on
-    axis bookkeeping for 3-vectors)."""
-    a = np.asarray(a, dtype=float)
-    b = np.asarray(b, dtype=float)
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    out = np.empty(broadcast_shape(a.shape, b.shape))
-    out[..., 0] = a1 * b2 - a2 * b1
-    out[..., 1] = a2 * b0 - a0 * b2
-    out[..., 2] = a0 * b1 - a1 * b0
-    return out
+@kernel
+def cross_into(a, b, out):
+    """One member's ``a × b`` into ``out`` (which may be neither ``a`` nor ``b``)."""
+    out[0] = a[1] * b[2] - a[2] * b[1]
+    out[1] = a[2] * b[0] - a[0] * b[2]
+    out[2] = a[0] * b[1] - a[1] * b[0]
+
+
+@gufunc("(n),(n)->(n)")
+def cross(a, b, out):
+    """``a × b`` over the last axis."""
+    cross_into(a, b, out)

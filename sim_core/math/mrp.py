@@ -10,15 +10,29 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from sim_core.math.compiled import gufunc, kernel
 from sim_core.math.functions import cross
 from sim_core.math.rotation import skew
+
+
+@kernel
+def mrp_from_quat_into(q, out):
+    """One member's ``σ = qv/(1+q0)`` on the ``q0 >= 0`` branch into ``out`` (3 values)."""
+    s = -1.0 if q[0] < 0 else 1.0
+    d = 1.0 + s * q[0]
+    for i in range(3):
+        out[i] = s * q[i + 1] / d
+
+
+@gufunc("(n),(m)->(m)")
+def _mrp_from_quat(q, like, out):
+    mrp_from_quat_into(q, out)
 
 
 def mrp_from_quat(q: ArrayLike) -> NDArray[np.float64]:
     """``σ = qv/(1+q0)`` on the ``q0 >= 0`` branch, so ``|σ| <= 1``."""
     q = np.asarray(q, dtype=float)
-    q = np.where(q[..., :1] < 0, -q, q)
-    return q[..., 1:] / (1.0 + q[..., :1])
+    return _mrp_from_quat(q, q[..., 1:])
 
 
 def quat_from_mrp(s: ArrayLike) -> NDArray[np.float64]:

@@ -15,7 +15,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from sim_core.math.functions import broadcast_shape, cross  # noqa: E402
+from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.functions import cross
 
 _EPS = 1e-12
 
@@ -26,18 +27,21 @@ def pure(v: ArrayLike) -> NDArray[np.float64]:
     return np.concatenate([np.zeros(v.shape[:-1] + (1,)), v], -1)
 
 
-def quat_multiply(p: ArrayLike, q: ArrayLike) -> NDArray[np.float64]:
+@kernel
+def quat_multiply_into(p, q, out):
+    """One member's ``p ⊗ q`` into ``out`` (which may be neither ``p`` nor ``q``)."""
+    p0, p1, p2, p3 = p[0], p[1], p[2], p[3]
+    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
+    out[0] = p0 * q0 - p1 * q1 - p2 * q2 - p3 * q3
+    out[1] = p0 * q1 + q0 * p1 + p2 * q3 - p3 * q2
+    out[2] = p0 * q2 + q0 * p2 + p3 * q1 - p1 * q3
+    out[3] = p0 * q3 + q0 * p3 + p1 * q2 - p2 * q1
+
+
+@gufunc("(n),(n)->(n)")
+def quat_multiply(p, q, out):
     """Hamilton product ``p ⊗ q``; shapes broadcast, last axis 4."""
-    p = np.asarray(p, dtype=float)
-    q = np.asarray(q, dtype=float)
-    p0, p1, p2, p3 = p[..., 0], p[..., 1], p[..., 2], p[..., 3]
-    q0, q1, q2, q3 = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    out = np.empty(broadcast_shape(p.shape, q.shape))  # filled in place: np.stack costs more than the math
-    out[..., 0] = p0 * q0 - p1 * q1 - p2 * q2 - p3 * q3
-    out[..., 1] = p0 * q1 + q0 * p1 + p2 * q3 - p3 * q2
-    out[..., 2] = p0 * q2 + q0 * p2 + p3 * q1 - p1 * q3
-    out[..., 3] = p0 * q3 + q0 * p3 + p1 * q2 - p2 * q1
-    return out
+    quat_multiply_into(p, q, out)
 
 
 def quat_conjugate(q: ArrayLike) -> NDArray[np.float64]:
@@ -46,11 +50,20 @@ def quat_conjugate(q: ArrayLike) -> NDArray[np.float64]:
     return q * np.array([1.0, -1.0, -1.0, -1.0])
 
 
-def quat_normalize(q: ArrayLike) -> NDArray[np.float64]:
+@kernel
+def quat_normalize_into(q, out):
+    """One member's ``q / |q|`` into ``out`` (may be ``q``); a zero quaternion stays zero."""
+    n = np.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    if n < _EPS:
+        n = 1.0
+    for i in range(4):
+        out[i] = q[i] / n
+
+
+@gufunc("(n)->(n)")
+def quat_normalize(q, out):
     """``q / |q|``. A zero quaternion stays zero (callers validate against it upstream)."""
-    q = np.asarray(q, dtype=float)
-    n = np.linalg.norm(q, axis=-1, keepdims=True)
-    return q / np.where(n < _EPS, 1.0, n)
+    quat_normalize_into(q, out)
 
 
 def quat_canonical(q: ArrayLike) -> NDArray[np.float64]:
@@ -69,9 +82,23 @@ def quat_rotate(q: ArrayLike, v: ArrayLike) -> NDArray[np.float64]:
     return v + q0 * t + cross(qv, t)
 
 
-def quat_error(q: ArrayLike, q_ref: ArrayLike) -> NDArray[np.float64]:
+@kernel
+def quat_error_into(q, q_ref, out):
+    """One member's ``q_ref* ⊗ q``, canonical (``q_e0 >= 0``), into ``out``."""
+    r0, r1, r2, r3 = q_ref[0], -q_ref[1], -q_ref[2], -q_ref[3]
+    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
+    e0 = r0 * q0 - r1 * q1 - r2 * q2 - r3 * q3
+    s = -1.0 if e0 < 0 else 1.0
+    out[0] = s * e0
+    out[1] = s * (r0 * q1 + q0 * r1 + r2 * q3 - r3 * q2)
+    out[2] = s * (r0 * q2 + q0 * r2 + r3 * q1 - r1 * q3)
+    out[3] = s * (r0 * q3 + q0 * r3 + r1 * q2 - r2 * q1)
+
+
+@gufunc("(n),(n)->(n)")
+def quat_error(q, q_ref, out):
     """Attitude error ``q_e = q_ref* ⊗ q``, canonical (``q_e0 >= 0``)."""
-    return quat_canonical(quat_multiply(quat_conjugate(q_ref), q))
+    quat_error_into(q, q_ref, out)
 
 
 def quat_exp(v: ArrayLike) -> NDArray[np.float64]:
@@ -110,18 +137,21 @@ def quat_angle(q: ArrayLike) -> NDArray[np.float64]:
     return 2.0 * np.arctan2(np.linalg.norm(q[..., 1:], axis=-1), np.abs(q[..., 0]))
 
 
-def quat_kinematics(q: ArrayLike, omega: ArrayLike) -> NDArray[np.float64]:
+@kernel
+def quat_kinematics_into(q, w, out):
+    """One member's ``q̇ = ½ q ⊗ [0, ω]`` into ``out``."""
+    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
+    w1, w2, w3 = w[0], w[1], w[2]
+    out[0] = -0.5 * (q1 * w1 + q2 * w2 + q3 * w3)
+    out[1] = 0.5 * (q0 * w1 + q2 * w3 - q3 * w2)
+    out[2] = 0.5 * (q0 * w2 + q3 * w1 - q1 * w3)
+    out[3] = 0.5 * (q0 * w3 + q1 * w2 - q2 * w1)
+
+
+@gufunc("(n),(m)->(n)")
+def quat_kinematics(q, omega, out):
     """``q̇ = ½ q ⊗ [0, ω] = ½ [-q_vᵀω, q0 ω + q_v × ω]`` (seed-000 eq. 7)."""
-    q = np.asarray(q, dtype=float)
-    w = np.asarray(omega, dtype=float)
-    q0, q1, q2, q3 = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    w1, w2, w3 = w[..., 0], w[..., 1], w[..., 2]
-    out = np.empty(broadcast_shape(q.shape, w.shape[:-1] + (4,)))
-    out[..., 0] = -0.5 * (q1 * w1 + q2 * w2 + q3 * w3)
-    out[..., 1] = 0.5 * (q0 * w1 + q2 * w3 - q3 * w2)
-    out[..., 2] = 0.5 * (q0 * w2 + q3 * w1 - q1 * w3)
-    out[..., 3] = 0.5 * (q0 * w3 + q1 * w2 - q2 * w1)
-    return out
+    quat_kinematics_into(q, omega, out)
 
 
 def quat_from_scalar_last(q: ArrayLike) -> NDArray[np.float64]:

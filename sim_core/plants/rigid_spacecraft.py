@@ -25,11 +25,36 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from sim_core.actuators.wheel_friction import WheelFriction, WheelFrictionParams
-from sim_core.math import cross, dcm_from_quat, quat_kinematics, quat_normalize
+from sim_core.math import dcm_from_quat, quat_normalize
+from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.functions import cross_into
+from sim_core.math.quaternion import quat_kinematics_into
 from sim_core.plants._base import Plant, State
 from sim_core.registry import ComponentParams, register
 from sim_core.stacking import common, stack
 from sim_core.types import FiniteFloat, Inertia, PosFloat, Quaternion, Vector3
+
+
+@kernel
+def rigid_body_derivative_into(q, w, torque, h_wheels, J, J_inv, dq, dw):
+    """One member's ``q̇ = ½ q ⊗ [0, ω]`` and ``ω̇ = J⁻¹(τ - ω × (J ω + h_w))`` (eqs. 7-8) into
+    ``dq`` and ``dw``; ``τ`` is the total body torque, ``h_w`` the wheels' momentum ``G J_w Ω``."""
+    for i in range(3):  # dw holds H = J ω + h_w, dq[:3] ω × H, then τ - ω × H (no scratch arrays)
+        dw[i] = J[i, 0] * w[0] + J[i, 1] * w[1] + J[i, 2] * w[2] + h_wheels[i]
+    cross_into(w, dw, dq)
+    for i in range(3):
+        dq[i] = torque[i] - dq[i]
+    for i in range(3):
+        dw[i] = J_inv[i, 0] * dq[0] + J_inv[i, 1] * dq[1] + J_inv[i, 2] * dq[2]
+    quat_kinematics_into(q, w, dq)
+
+
+@gufunc("(n),(m),(m),(m),(m,m),(m,m)->(n),(m)")
+def rigid_body_derivative(q, w, torque, h_wheels, J, J_inv, dq, dw):
+    rigid_body_derivative_into(q, w, torque, h_wheels, J, J_inv, dq, dw)
+
+
+_NO_WHEELS = np.zeros(3)
 
 
 class ReactionWheelsParams(ComponentParams):
@@ -114,18 +139,17 @@ class RigidSpacecraft(Plant):
 
     def derivative(self, t, s, u, d):
         q, w = s["q"], s["omega"]
-        H = self._matvec(self.J, w)
-        torque = d
-        out = {"q": quat_kinematics(q, w)}
+        out = {}
         if self.wheels:
             Om = s["wheel_speed"]
             df = self.friction.torque(Om) if self.friction is not None else 0.0
-            H = H + (self.Jw * Om) @ self.G.T
-            torque = torque + (u + df) @ self.G.T
+            h_w = (self.Jw * Om) @ self.G.T
+            torque = d + (u + df) @ self.G.T
             out["wheel_speed"] = -(u + df) / self.Jw
         else:
-            torque = torque + u
-        out["omega"] = self._matvec(self.J_inv, torque - cross(w, H))
+            h_w = _NO_WHEELS
+            torque = d + u
+        out["q"], out["omega"] = rigid_body_derivative(q, w, torque, h_w, self.J, self.J_inv)
         return out
 
     def normalize(self, s):

@@ -1,0 +1,62 @@
+"""How the math is compiled: one numba decorator for every per-member kernel.
+
+Each operation is written once, as a kernel on one member's vectors (``*_into(a, b, out)``,
+writing ``out`` in place). The batched functions the components call are numpy
+generalized ufuncs made from that kernel (broadcasting over every leading axis), and the
+compiled closed loop (:mod:`sim_core.compiled_loop`) calls the same kernel directly, so
+the Python-stepped and the compiled runs share every line of math.
+
+``error_model="numpy"``: a division by zero gives inf/nan (caught by the divergence
+check) instead of raising. ``inline="always"``: kernels are inlined into their callers (a
+call boundary with a dozen array arguments costs ten times the math). ``cache=True``: the
+machine code is kept on disk, so a new process loads it instead of compiling. numba checks
+a cached function against its own file only, not against the kernels it inlined from
+other files, so the cache lives in a directory named for a digest of every source file of
+``sim_core``: an edit anywhere compiles afresh instead of loading stale code.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+from pathlib import Path
+from typing import Callable
+
+
+def _cache_dir() -> str:
+    root = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for f in sorted(root.rglob("*.py")):
+        digest.update(f.relative_to(root).as_posix().encode())
+        digest.update(f.read_bytes())
+    return str(root.parent / ".numba_cache" / digest.hexdigest()[:16])
+
+
+os.environ.setdefault("NUMBA_CACHE_DIR", _cache_dir())
+
+from numba import guvectorize, njit, vectorize  # noqa: E402  (reads NUMBA_CACHE_DIR on import)
+
+kernel: Callable = njit(cache=True, error_model="numpy", nogil=True, inline="always")
+
+
+def gufunc(layout: str) -> Callable:
+    """A float64 generalized ufunc over a kernel written as ``f(*inputs, *outputs)``;
+    ``layout`` is numpy's core-dimension signature, e.g. ``"(n),(n)->(n)"``. Scalar
+    (``()``) inputs arrive as floats; every output has at least one core dimension."""
+    ins, outs = layout.split("->")
+    types = [_arg_type(c, False) for c in re.findall(r"\(([^)]*)\)", ins)]
+    types += [_arg_type(c, True) for c in re.findall(r"\(([^)]*)\)", outs)]
+    return guvectorize(["void(" + ", ".join(types) + ")"], layout, cache=True)
+
+
+def elementwise(n_inputs: int) -> Callable:
+    """A float64 ufunc over a scalar kernel ``f(*inputs) -> value``."""
+    return vectorize(["float64(" + ", ".join(["float64"] * n_inputs) + ")"], cache=True)
+
+
+def _arg_type(core: str, output: bool) -> str:
+    nd = len([d for d in core.split(",") if d.strip()])
+    if nd == 0 and not output:
+        return "float64"
+    return "float64[" + ", ".join([":"] * max(nd, 1)) + "]"
