@@ -72,9 +72,10 @@ def not_covered(sim: "Simulation") -> str | None:
     return None
 
 
-def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
     """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
-    indices, states ``(B, R, n_x)`` and stage-1 commands ``(B, R, 3)``."""
+    indices, states ``(B, R, n_x)``, stage-1 commands ``(B, R, 3)`` and disturbances
+    (zero: a covered scenario has none)."""
     B = sim.B
     law = sim.controllers[sim.active]
     gains = np.stack([law.gains[g] for g in law.kernel_gains], axis=1)
@@ -110,7 +111,12 @@ def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, np.nda
     sim.frozen = frozen
     sim.k += n
     sim.t = sim.k * sim.h
-    return (rec_steps, rec_x, rec_u) if record else None
+    return (rec_steps, rec_x, rec_u, np.zeros((B, R, 3))) if record else None
+
+
+def segment_length(sim: "Simulation", limit: int) -> int:
+    """The most steps one compiled segment may take."""
+    return limit
 
 
 @kernel

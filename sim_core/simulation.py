@@ -298,7 +298,7 @@ class Simulation:
         self._apply_due_events()
         if compiled_loop.not_covered(self) is not None:
             return 0
-        return min(limit, self._steps_before_next_event())
+        return min(compiled_loop.segment_length(self, limit), self._steps_before_next_event())
 
     def _step_once(self) -> dict[str, Any]:
         self._apply_due_events()
@@ -563,10 +563,10 @@ class Simulation:
                 self.k += 1
                 self.t = self.k * self.h
             elif (m := self._compiled_segment(min(self.n_steps - self.k, _RECORD_BLOCK * self.record_every))) > 0:
-                steps, X, U = compiled_loop.advance(self, m, record=True)
+                steps, X, U, d = compiled_loop.advance(self, m, record=True)
                 if len(steps):
                     with np.errstate(all="ignore"):
-                        sig = self.signals_now(self._recorded_aux(X, U), only=set(names) if names else None)
+                        sig = self.signals_now(self._recorded_aux(X, U, d), only=set(names) if names else None)
                     rec_t = steps * self.h
                 else:
                     sig = None
@@ -615,18 +615,31 @@ class Simulation:
             steps=self.k,
         )
 
-    def _recorded_aux(self, X: np.ndarray, U: np.ndarray) -> dict[str, Any]:
-        """The stage-1 signals of compiled recordings: states ``X`` (B, R, n_x) and
-        commands ``U`` (B, R, 3) on a time axis after the member axis (the covered chain
-        has no fault, lag or disturbance, so the rest follows from these)."""
+    def _recorded_aux(self, X: np.ndarray, U: np.ndarray, d: np.ndarray) -> dict[str, Any]:
+        """The stage-1 signals of compiled recordings: states ``X`` (B, R, n_x), commands
+        ``U`` and disturbances ``d`` (B, R, 3) on a time axis after the member axis (the
+        covered loops have no active fault and no sensor model, so the rest follows)."""
         B, R = X.shape[:2]
-        plant_s = {key: X[:, :, sl].reshape((B, R) + shape) for group, key, sl, shape in self._groups
-                   if group == "plant"}
+        plant_s, obs_s, lag = {}, {}, None
+        for group, key, sl, shape in self._groups:
+            v = X[:, :, sl].reshape((B, R) + shape)
+            if group == "plant":
+                plant_s[key] = v
+            elif group == "observer":
+                obs_s[key] = v
+            elif group == "actuator":
+                lag = v
         truth = self.plant.truth(plant_s)
+        meas, est = dict(truth), {}
+        if self.observer is not None:
+            est = self.observer.estimate(obs_s, meas)
+            if self.observer_on:
+                meas.update(est)
         demand = self.chain.channels(U)
-        return {"truth": truth, "meas": dict(truth), "est": {}, "command": U, "delivered": demand,
-                "before_faults": demand, "u_plant": self.chain.to_plant(demand),
-                "disturbance": np.zeros((B, R) + self.plant.disturbance_shape), "controller_states": {}}
+        delivered = lag if lag is not None else demand
+        return {"truth": truth, "meas": meas, "est": est, "command": U, "delivered": delivered,
+                "before_faults": delivered, "u_plant": self.chain.to_plant(delivered), "disturbance": d,
+                "controller_states": {}}
 
     def _step_once_keep_t(self):
         """One step; returns the stage-1 signals at the step's start time when that time is

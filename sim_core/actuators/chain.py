@@ -23,6 +23,7 @@ from pydantic import BaseModel, Field
 from sim_core.actuators.faults import FaultSet
 from sim_core.actuators.thrusters import SquareCantedThrusters
 from sim_core.math import saturate
+from sim_core.math.functions import matvec
 from sim_core.types import Matrix, NonNegFloat, PosFloat
 
 
@@ -82,7 +83,7 @@ class ActuatorChain:
 
     def channels(self, u_cmd: np.ndarray) -> np.ndarray:
         """Allocated and saturated channel demand."""
-        c = u_cmd if self.A is None else u_cmd @ self.A.T
+        c = u_cmd if self.A is None else matvec(self.A, u_cmd)
         return saturate(c, self.limit)
 
     def output(self, t: float, demand: np.ndarray, lag: np.ndarray | None) -> np.ndarray:
@@ -93,4 +94,4 @@ class ActuatorChain:
         return (demand - lag) / self.T
 
     def to_plant(self, delivered: np.ndarray) -> np.ndarray:
-        return delivered if self.D is None else delivered @ self.D.T
+        return delivered if self.D is None else matvec(self.D, delivered)

@@ -15,10 +15,21 @@ from typing import Literal, Sequence
 import numpy as np
 from pydantic import Field
 
-from sim_core.math import sign0
+from sim_core.math.compiled import elementwise, kernel
 from sim_core.registry import ComponentParams
 from sim_core.stacking import stack
 from sim_core.types import NonNegFloat, PosFloat
+
+
+@kernel
+def friction_scalar(w: float, bd: float, bk: float, bs: float, ws: float) -> float:
+    """``d_f = β_d Ω + [β_k + β_s / (1 + (Ω/Ω_s)²)] sgn(Ω)`` of one wheel (sgn(0) = 0)."""
+    r = w / ws
+    s = 1.0 if w > 0.0 else (-1.0 if w < 0.0 else 0.0)
+    return bd * w + (bk + bs / (1.0 + r * r)) * s
+
+
+_friction = elementwise(5)(friction_scalar)
 
 
 class WheelFrictionParams(ComponentParams):
@@ -37,4 +48,8 @@ class WheelFriction:
         self.ws = stack(params, "stribeck_speed")[:, None]
 
     def torque(self, omega: np.ndarray) -> np.ndarray:
-        return self.bd * omega + (self.bk + self.bs / (1.0 + (omega / self.ws) ** 2)) * sign0(omega)
+        return _friction(omega, self.bd, self.bk, self.bs, self.ws)
+
+    def kernel_params(self) -> np.ndarray:
+        """``(B, 4)``: β_d, β_k, β_s, Ω_s per member, in :func:`friction_scalar`'s order."""
+        return np.concatenate([self.bd, self.bk, self.bs, self.ws], axis=1)

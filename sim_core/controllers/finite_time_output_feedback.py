@@ -26,9 +26,37 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.controllers._base import Controller
-from sim_core.math import cross, quat_error, sig
+from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.functions import cross_into, sig_scalar
+from sim_core.math.quaternion import quat_error_into
 from sim_core.registry import ComponentParams, register
 from sim_core.types import PosFloat
+
+
+@kernel
+def finite_time_output_feedback_into(q, w, q_ref, w_ref, k1, k2, kappa, J, h_wheels, inj, out, q_e, w_e, v3):
+    """One member's eq. (65) into ``out``; ``h_wheels`` is ``G J_w Ω`` (or 0), ``inj`` the
+    observer's injection (or 0); ``q_e`` (4), ``w_e`` and ``v3`` (3) are scratch."""
+    quat_error_into(q, q_ref, q_e)
+    a = 1.0 / kappa
+    k1a = k1**a
+    b = 2.0 * kappa - 1.0
+    for i in range(3):
+        w_e[i] = w[i] - w_ref[i]
+    for i in range(3):
+        eta = sig_scalar(w_e[i], a) + k1a * q_e[i + 1]
+        q_e[i] = -k2 * sig_scalar(eta, b) - inj[i]  # the wanted angular acceleration (q_e[:3] reused)
+    for i in range(3):
+        v3[i] = J[i, 0] * w_e[0] + J[i, 1] * w_e[1] + J[i, 2] * w_e[2] + h_wheels[i]
+    cross_into(w_e, v3, out)
+    for i in range(3):
+        out[i] += J[i, 0] * q_e[0] + J[i, 1] * q_e[1] + J[i, 2] * q_e[2]
+
+
+@gufunc("(n),(m),(n),(m),(),(),(),(m,m),(m),(m)->(m)")
+def finite_time_output_feedback(q, w, q_ref, w_ref, k1, k2, kappa, J, h_wheels, inj, out):
+    finite_time_output_feedback_into(q, w, q_ref, w_ref, k1, k2, kappa, J, h_wheels, inj, out,
+                                     np.empty(4), np.empty(3), np.empty(3))
 
 
 class FiniteTimeOutputFeedbackParams(ComponentParams):
@@ -45,15 +73,13 @@ class FiniteTimeOutputFeedback(Controller):
     plants = frozenset({"rigid_spacecraft"})
     description = "Hu & Niu 2017 finite-time output-feedback law, eq. (65)"
 
+    #: the compiled closed loop's kernel and its gains in argument order
+    kernel = staticmethod(finite_time_output_feedback_into)
+    kernel_gains = ("k1", "k2", "kappa")
+
     def command(self, t, meas, ref, states):
-        k1, k2, kappa = self.g("k1"), self.g("k2"), self.g("kappa")
-        qv = quat_error(meas["q"], ref["q"])[:, 1:]
-        w = meas["omega"] - ref["omega"]
-        eta = sig(w, 1.0 / kappa) + k1 ** (1.0 / kappa) * qv
-        J = self.plant.J
-        H = np.einsum("bij,bj->bi", J, w)
-        if self.wheel_momentum_in_h:
-            H = H + self.plant.wheel_momentum(meas)
-        inj = meas.get("accel_injection", 0.0)
-        accel = -k2 * sig(eta, 2.0 * kappa - 1.0) - inj
-        return np.einsum("bij,bj->bi", J, accel) + cross(w, H)
+        w = meas["omega"]
+        h_w = self.plant.wheel_momentum(meas) if self.wheel_momentum_in_h else 0.0
+        return finite_time_output_feedback(
+            meas["q"], w, ref["q"], ref["omega"], self.g("k1", 0), self.g("k2", 0), self.g("kappa", 0),
+            self.plant.J, np.broadcast_to(h_w, w.shape), np.broadcast_to(meas.get("accel_injection", 0.0), w.shape))

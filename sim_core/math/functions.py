@@ -25,10 +25,22 @@ def sign0(x: ArrayLike) -> NDArray[np.float64]:
     return np.sign(x)
 
 
+@kernel
+def sig_scalar(x: float, a: float) -> float:
+    """``|x|^a sign(x)`` of one number (sign(0) = 0; nan stays nan)."""
+    if x > 0.0:
+        return x**a
+    if x < 0.0:
+        return -((-x) ** a)
+    return x * 0.0
+
+
+_sig = elementwise(2)(sig_scalar)
+
+
 def sig(x: ArrayLike, a: ArrayLike) -> NDArray[np.float64]:
     """``sig^a(x) = |x|^a sign(x)`` elementwise. ``a`` broadcasts against ``x``."""
-    x = np.asarray(x, dtype=float)
-    return np.abs(x) ** a * np.sign(x)
+    return _sig(x, a)
 
 
 @kernel
@@ -69,3 +81,19 @@ def cross_into(a, b, out):
 def cross(a, b, out):
     """``a × b`` over the last axis."""
     cross_into(a, b, out)
+
+
+@kernel
+def matvec_into(M, v, out):
+    """One member's ``M v`` into ``out`` (sums in column order)."""
+    for i in range(M.shape[0]):
+        s = 0.0
+        for j in range(M.shape[1]):
+            s += M[i, j] * v[j]
+        out[i] = s
+
+
+@gufunc("(i,j),(j)->(i)")
+def matvec(M, v, out):
+    """``M v`` over the last axes (a matrix per member, or one for all)."""
+    matvec_into(M, v, out)

@@ -72,14 +72,21 @@ def quat_canonical(q: ArrayLike) -> NDArray[np.float64]:
     return np.where(q[..., :1] < 0, -q, q)
 
 
-def quat_rotate(q: ArrayLike, v: ArrayLike) -> NDArray[np.float64]:
+@kernel
+def quat_rotate_into(q, v, out):
+    """One member's ``vec(q ⊗ [0, v] ⊗ q*)`` into ``out``: ``v + q0 t + qv × t``, ``t = 2 qv × v``."""
+    t0 = 2.0 * (q[2] * v[2] - q[3] * v[1])
+    t1 = 2.0 * (q[3] * v[0] - q[1] * v[2])
+    t2 = 2.0 * (q[1] * v[1] - q[2] * v[0])
+    out[0] = v[0] + q[0] * t0 + (q[2] * t2 - q[3] * t1)
+    out[1] = v[1] + q[0] * t1 + (q[3] * t0 - q[1] * t2)
+    out[2] = v[2] + q[0] * t2 + (q[1] * t1 - q[2] * t0)
+
+
+@gufunc("(n),(m)->(m)")
+def quat_rotate(q, v, out):
     """``vec(q ⊗ [0, v] ⊗ q*)``: body components → inertial components."""
-    q = np.asarray(q, dtype=float)
-    v = np.asarray(v, dtype=float)
-    q0 = q[..., :1]
-    qv = q[..., 1:]
-    t = 2.0 * cross(qv, v)
-    return v + q0 * t + cross(qv, t)
+    quat_rotate_into(q, v, out)
 
 
 @kernel

@@ -24,8 +24,11 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from sim_core.math import dcm_from_quat, quat_canonical, quat_conjugate, quat_kinematics, quat_multiply, quat_normalize, sig
-from sim_core.math import cross, skew
+from sim_core.math import quat_error, quat_normalize
+from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.functions import sig_scalar
+from sim_core.math.quaternion import quat_error_into, quat_kinematics_into, quat_rotate_into
+from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
 from sim_core.observers._base import Observer
 from sim_core.registry import ComponentParams, register
 from sim_core.stacking import columns
@@ -44,16 +47,64 @@ class FiniteTimeVelocityObserverParams(ComponentParams):
 
 def error_quaternion(q_hat: np.ndarray, q: np.ndarray) -> np.ndarray:
     """``q̃ = q̂⁻¹ ⊗ q`` on the ``q̃0 >= 0`` branch."""
-    return quat_canonical(quat_multiply(quat_conjugate(q_hat), q))
+    return quat_error(q, q_hat)
 
 
-def correction(qt: np.ndarray, theta, gamma1, gamma3, alpha) -> np.ndarray:
-    """``θγ1 P⁻¹ sig^α(q̃v) + 2γ3 q̃v/(q̃0(1 - q̃vᵀq̃v))``, the bracket of (19) less ω̂."""
-    q0, qv = qt[..., :1], qt[..., 1:]
-    P = 0.5 * (q0[..., None] * np.eye(3) + skew(qv))
-    term1 = np.linalg.solve(P, (theta * gamma1 * sig(qv, alpha))[..., None])[..., 0]
-    term2 = 2.0 * gamma3 * qv / (q0 * (1.0 - np.sum(qv * qv, -1, keepdims=True)))
-    return term1 + term2
+@kernel
+def injection_into(q_tilde, theta, gamma2, alpha1, out):
+    """``θ²γ2 sig^α1(q̃v)`` (the injection of eq. 20) into ``out``."""
+    c = theta**2 * gamma2
+    for i in range(3):
+        out[i] = c * sig_scalar(q_tilde[i + 1], alpha1)
+
+
+@kernel
+def correction_into(q_tilde, theta, gamma1, gamma3, alpha, out):
+    """``θγ1 P⁻¹ sig^α(q̃v) + 2γ3 q̃v/(q̃0(1 - q̃vᵀq̃v))``, the bracket of (19) less ω̂, into
+    ``out``. ``P = ½(q̃0 I + S(v))`` is inverted in closed form:
+    ``(q̃0 I + S(v))⁻¹ = (q̃0² I - q̃0 S(v) + v vᵀ) / (q̃0 (q̃0² + vᵀv))``."""
+    q0, v0, v1, v2 = q_tilde[0], q_tilde[1], q_tilde[2], q_tilde[3]
+    c = theta * gamma1
+    b0, b1, b2 = c * sig_scalar(v0, alpha), c * sig_scalar(v1, alpha), c * sig_scalar(v2, alpha)
+    vv = v0 * v0 + v1 * v1 + v2 * v2
+    vb = v0 * b0 + v1 * b1 + v2 * b2
+    den1 = 0.5 * q0 * (q0 * q0 + vv)  # P⁻¹ = 2 (q̃0 I + S(v))⁻¹
+    t2 = 2.0 * gamma3 / (q0 * (1.0 - vv))
+    out[0] = (q0 * q0 * b0 - q0 * (v1 * b2 - v2 * b1) + v0 * vb) / den1 + t2 * v0
+    out[1] = (q0 * q0 * b1 - q0 * (v2 * b0 - v0 * b2) + v1 * vb) / den1 + t2 * v1
+    out[2] = (q0 * q0 * b2 - q0 * (v0 * b1 - v1 * b0) + v2 * vb) / den1 + t2 * v2
+
+
+@kernel
+def observer_derivative_into(q_hat, w_hat, q, torque, h_wheels, J, J_inv, gains, dq_hat, dw_hat, q_tilde, v3):
+    """One member's eqs. (19)-(20) into ``dq_hat``, ``dw_hat``; ``gains`` = (γ1, γ2, γ3, θ, α);
+    ``q_tilde`` (4) and ``v3`` (3) are scratch. (20) is the body equation on ω̂ with the
+    delivered torque, plus the injection."""
+    g1, g2, g3, theta, alpha = gains[0], gains[1], gains[2], gains[3], gains[4]
+    quat_error_into(q, q_hat, q_tilde)
+    rigid_body_derivative_into(q_hat, w_hat, torque, h_wheels, J, J_inv, dq_hat, dw_hat)
+    injection_into(q_tilde, theta, g2, 2.0 * alpha - 1.0, v3)
+    for i in range(3):
+        dw_hat[i] += v3[i]
+    correction_into(q_tilde, theta, g1, g3, alpha, v3)
+    for i in range(3):
+        v3[i] += w_hat[i]
+    rate = dq_hat[0:3]  # C(q̃)⁻¹ [ω̂ + correction] = R(q̃) [...], then q̂̇ = ½ q̂ ⊗ [0, rate]
+    quat_rotate_into(q_tilde, v3, rate)
+    for i in range(3):
+        v3[i] = rate[i]
+    quat_kinematics_into(q_hat, v3, dq_hat)
+
+
+@gufunc("(n),(m),(n),(m),(m),(m,m),(m,m),(k)->(n),(m)")
+def observer_derivative(q_hat, w_hat, q, torque, h_wheels, J, J_inv, gains, dq_hat, dw_hat):
+    observer_derivative_into(q_hat, w_hat, q, torque, h_wheels, J, J_inv, gains, dq_hat, dw_hat,
+                             np.empty(4), np.empty(3))
+
+
+@gufunc("(n),(m),(),(),()->(m)")
+def _injection(q_tilde, like, theta, gamma2, alpha1, out):
+    injection_into(q_tilde, theta, gamma2, alpha1, out)
 
 
 @register("observer")
@@ -68,6 +119,10 @@ class FiniteTimeVelocityObserver(Observer):
         self.alpha1 = 2.0 * self.alpha - 1.0
         self.w0 = np.asarray([p.omega_hat0 for p in params], dtype=float)
 
+    def kernel_gains(self) -> np.ndarray:
+        """``(B, 5)``: γ1, γ2, γ3, θ, α per member, in :func:`observer_derivative_into`'s order."""
+        return np.concatenate([self.g1, self.g2, self.g3, self.theta, self.alpha], axis=1)
+
     def state_shapes(self):
         return {"q_hat": (4,), "omega_hat": (3,)}
 
@@ -79,23 +134,19 @@ class FiniteTimeVelocityObserver(Observer):
 
     def estimate(self, states, meas):
         qt = self._qt(states, meas)
+        extra = (slice(None),) + (None,) * (qt.ndim - 2)  # gains against a time axis too
         return {
             "omega": states["omega_hat"],
-            "accel_injection": self.theta**2 * self.g2 * sig(qt[:, 1:], self.alpha1),
+            "accel_injection": _injection(qt, qt[..., 1:], self.theta[:, 0][extra], self.g2[:, 0][extra], self.alpha1[:, 0][extra]),
             "q_tilde": qt,
         }
 
     def derivative(self, t, states, meas, plant_input):
-        qh, wh = states["q_hat"], states["omega_hat"]
-        qt = self._qt(states, meas)
-        bracket = wh + correction(qt, self.theta, self.g1, self.g3, self.alpha)
-        rate = np.einsum("bij,bj->bi", dcm_from_quat(qt), bracket)  # C(q̃)⁻¹ = R(q̃)
-        J = self.plant.J
         u = self.plant.control_signals(plant_input)["torque"]
-        H = np.einsum("bij,bj->bi", J, wh) + self.plant.wheel_momentum(meas)
-        inj = self.theta**2 * self.g2 * sig(qt[:, 1:], self.alpha1)
-        wdot = np.einsum("bij,bj->bi", self.plant.J_inv, -cross(wh, H) + u) + inj
-        return {"q_hat": quat_kinematics(qh, rate), "omega_hat": wdot}
+        h_w = np.broadcast_to(self.plant.wheel_momentum(meas), u.shape)
+        dq, dw = observer_derivative(states["q_hat"], states["omega_hat"], meas["q"], u, h_w,
+                                     self.plant.J, self.plant.J_inv, self.kernel_gains())
+        return {"q_hat": dq, "omega_hat": dw}
 
     def normalize(self, states):
         states["q_hat"] = quat_normalize(states["q_hat"])

@@ -27,7 +27,7 @@ from pydantic import Field, model_validator
 from sim_core.actuators.wheel_friction import WheelFriction, WheelFrictionParams
 from sim_core.math import dcm_from_quat, quat_normalize
 from sim_core.math.compiled import gufunc, kernel
-from sim_core.math.functions import cross_into
+from sim_core.math.functions import cross_into, matvec
 from sim_core.math.quaternion import quat_kinematics_into
 from sim_core.plants._base import Plant, State
 from sim_core.registry import ComponentParams, register
@@ -134,17 +134,14 @@ class RigidSpacecraft(Plant):
             s["wheel_speed"] = self.Omega0.copy()
         return s
 
-    def _matvec(self, M, v):
-        return np.einsum("bij,bj->bi", M, v)
-
     def derivative(self, t, s, u, d):
         q, w = s["q"], s["omega"]
         out = {}
         if self.wheels:
             Om = s["wheel_speed"]
             df = self.friction.torque(Om) if self.friction is not None else 0.0
-            h_w = (self.Jw * Om) @ self.G.T
-            torque = d + (u + df) @ self.G.T
+            h_w = matvec(self.G, self.Jw * Om)
+            torque = d + matvec(self.G, u + df)
             out["wheel_speed"] = -(u + df) / self.Jw
         else:
             h_w = _NO_WHEELS
@@ -160,18 +157,18 @@ class RigidSpacecraft(Plant):
         """``G J_w Ω`` in body axes from the (measured) wheel speeds; 0 without wheels."""
         if not self.wheels:
             return 0.0
-        return (self.Jw * meas["wheel_speed"]) @ self.G.T
+        return matvec(self.G, self.Jw * meas["wheel_speed"])
 
     def angular_momentum(self, s: State) -> np.ndarray:
         """Total angular momentum in inertial axes, ``R(q)(J ω + G J_w Ω)``."""
-        H = self._matvec(self.J, s["omega"])
+        H = matvec(self.J, s["omega"])
         if self.wheels:
-            H = H + (self.Jw * s["wheel_speed"]) @ self.G.T
-        return self._matvec(dcm_from_quat(s["q"]), H)
+            H = H + matvec(self.G, self.Jw * s["wheel_speed"])
+        return matvec(dcm_from_quat(s["q"]), H)
 
     def kinetic_energy(self, s: State) -> np.ndarray:
         w = s["omega"]
-        T = 0.5 * np.sum(w * self._matvec(self.J, w), -1)
+        T = 0.5 * np.sum(w * matvec(self.J, w), -1)
         if self.wheels:
             T = T + 0.5 * np.sum(self.Jw * s["wheel_speed"] ** 2, -1)
         return T
@@ -181,7 +178,7 @@ class RigidSpacecraft(Plant):
 
     def control_signals(self, u):
         if self.wheels:
-            return {"wheel_torque": u, "torque": u @ self.G.T}
+            return {"wheel_torque": u, "torque": matvec(self.G, u)}
         return {"torque": u}
 
     def default_allocation(self):
