@@ -15,6 +15,9 @@ from server.client import LabClient
 from server.storage import sha256_file
 
 PEER = "peers/basilisk_mrp_feedback"
+# a sensor model keeps the peer out of the compiled loop, so the job steps in Python and runs
+# long enough (about a second per 60 simulated seconds) to be killed while it runs
+SLOW = {"sensors.rate_gyro.noise_std": 0.0}
 
 
 def wait_running(lab, job, timeout=30):
@@ -30,7 +33,7 @@ def wait_running(lab, job, timeout=30):
 def test_killed_worker_fails_only_its_job(lab_server):
     srv = lab_server("--workers", "2", "--max-attempts", "1")
     lab = LabClient(srv.url)
-    victim = lab.submit(PEER, overrides={"integrator.duration": 500.0})
+    victim = lab.submit(PEER, overrides={"integrator.duration": 500.0, **SLOW})
     other = lab.submit(PEER, members=4, seed=3, overrides={"integrator.duration": 10.0})
     pid = wait_running(lab, victim)["workers"][0]
     os.kill(pid, signal.SIGKILL)
@@ -45,7 +48,7 @@ def test_killed_worker_fails_only_its_job(lab_server):
 def test_killed_worker_is_retried_once(lab_server):
     srv = lab_server("--workers", "1")  # default: two attempts
     lab = LabClient(srv.url)
-    job = lab.submit(PEER, overrides={"integrator.duration": 60.0})
+    job = lab.submit(PEER, overrides={"integrator.duration": 60.0, **SLOW})
     pid = wait_running(lab, job)["workers"][0]
     os.kill(pid, signal.SIGKILL)
     info = lab.wait(job)
@@ -74,7 +77,7 @@ def test_server_killed_with_queued_and_running_jobs(lab_server, tmp_path):
     assert lab.wait(done_job)["status"] == "done"
     before = lab.signals(done_job)
     sha = lab.job(done_job)["result_sha256"]
-    running = lab.submit(PEER, overrides={"integrator.duration": 150.0})
+    running = lab.submit(PEER, overrides={"integrator.duration": 150.0, **SLOW})
     queued = [lab.submit(PEER, members=2, seed=i, overrides={"integrator.duration": 3.0}) for i in range(3)]
     wait_running(lab, running)
     srv.kill()  # SIGKILL the server and its workers
@@ -126,7 +129,7 @@ def test_data_dir_failure_on_a_job_is_a_clear_error(lab_server, tmp_path):
     data = tmp_path / "lab"
     srv = lab_server("--workers", "1", data=data)
     lab = LabClient(srv.url)
-    blocker = lab.submit(PEER, overrides={"integrator.duration": 20.0})
+    blocker = lab.submit(PEER, overrides={"integrator.duration": 20.0, **SLOW})
     victim = lab.submit(PEER, overrides={"integrator.duration": 1.0})
     # the victim's result folder becomes a file: every write there fails (as on a full disk)
     job_dir = data / "jobs" / victim

@@ -86,7 +86,8 @@ def test_sweep_runs_the_cross_product(lab_server):
 def test_cancel(lab_server):
     srv = lab_server("--workers", "1")
     lab = LabClient(srv.url)
-    long_job = lab.submit(PEER, members=1, overrides={"integrator.duration": 2000.0})
+    # a sensor model keeps it out of the compiled loop: it steps in Python, long enough to cancel
+    long_job = lab.submit(PEER, members=1, overrides={"integrator.duration": 2000.0, "sensors.rate_gyro.noise_std": 0.0})
     queued = lab.submit(PEER, members=1, overrides=short(1.0))
     for _ in range(100):
         if lab.job(long_job)["status"] == "running":
