@@ -40,8 +40,9 @@ from sim_core.sensors.rate_gyro import RateGyro
 from sim_core.state_layout import StateLayout
 
 MAIN = "main"
-#: recordings per compiled segment of a run (bounds the arrays the segment's signals need)
-_RECORD_BLOCK = 512
+#: member-recordings per compiled segment of a run: the segment's signals are computed in one
+#: batched call, whose arrays should stay in cache (at most 512 recordings a segment)
+_RECORD_BLOCK = 200_000
 
 
 class Simulation:
@@ -562,7 +563,7 @@ class Simulation:
                 sig = frozen_sig if self.k % self.record_every == 0 else None
                 self.k += 1
                 self.t = self.k * self.h
-            elif (m := self._compiled_segment(min(self.n_steps - self.k, _RECORD_BLOCK * self.record_every))) > 0:
+            elif (m := self._compiled_segment(min(self.n_steps - self.k, self._record_block() * self.record_every))) > 0:
                 steps, X, U, d = compiled_loop.advance(self, m, record=True)
                 if len(steps):
                     with np.errstate(all="ignore"):
@@ -614,6 +615,9 @@ class Simulation:
             wall_time=_time.perf_counter() - t0,
             steps=self.k,
         )
+
+    def _record_block(self) -> int:
+        return max(8, min(512, _RECORD_BLOCK // self.B))
 
     def _recorded_aux(self, X: np.ndarray, U: np.ndarray, d: np.ndarray) -> dict[str, Any]:
         """The stage-1 signals of compiled recordings: states ``X`` (B, R, n_x), commands
