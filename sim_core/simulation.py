@@ -201,12 +201,13 @@ class Simulation:
         return {k[6:]: v for k, v in s.items() if k.startswith("plant.")}
 
     def _split(self, x: np.ndarray):
-        """Views of ``x`` grouped as (plant, actuator lag, observer, {controller: states})."""
-        B = x.shape[0]
+        """Views of ``x`` (members first, then any further axes, then the state) grouped as
+        (plant, actuator lag, observer, {controller: states})."""
+        lead = x.shape[:-1]
         plant, obs, ctrl = {}, {}, {n: {} for n in self.controllers}
         lag = None
         for group, key, sl, shape in self._groups:
-            v = x[:, sl].reshape((B,) + shape)
+            v = x[..., sl].reshape(lead + shape)
             if group == "plant":
                 plant[key] = v
             elif group == "observer":
@@ -623,16 +624,7 @@ class Simulation:
         """The stage-1 signals of compiled recordings: states ``X`` (B, R, n_x), commands
         ``U`` and disturbances ``d`` (B, R, 3) on a time axis after the member axis (the
         covered loops have no active fault and no sensor model, so the rest follows)."""
-        B, R = X.shape[:2]
-        plant_s, obs_s, lag = {}, {}, None
-        for group, key, sl, shape in self._groups:
-            v = X[:, :, sl].reshape((B, R) + shape)
-            if group == "plant":
-                plant_s[key] = v
-            elif group == "observer":
-                obs_s[key] = v
-            elif group == "actuator":
-                lag = v
+        plant_s, lag, obs_s, _ = self._split(X)
         truth = self.plant.truth(plant_s)
         meas, est = dict(truth), {}
         if self.observer is not None:

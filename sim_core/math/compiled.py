@@ -9,10 +9,11 @@ the Python-stepped and the compiled runs share every line of math.
 ``error_model="numpy"``: a division by zero gives inf/nan (caught by the divergence
 check) instead of raising. ``inline="always"``: kernels are inlined into their callers (a
 call boundary with a dozen array arguments costs ten times the math). ``cache=True``: the
-machine code is kept on disk, so a new process loads it instead of compiling. numba checks
-a cached function against its own file only, not against the kernels it inlined from
-other files, so the cache lives in a directory named for a digest of every source file of
-``sim_core``: an edit anywhere compiles afresh instead of loading stale code.
+machine code is kept on disk, so a new process loads it instead of compiling (about 12 s
+for the whole set on a fresh checkout). numba checks a cached function against its own
+file only, not against the kernels it inlined from other files, so the cache lives in a
+directory named for a digest of every source file of ``sim_core``: an edit anywhere
+compiles afresh instead of loading stale code.
 """
 
 from __future__ import annotations
