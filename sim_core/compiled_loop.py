@@ -15,8 +15,8 @@ and writes the state and the stage-1 command at every recording step. The record
 are then computed from those arrays in one batched call over members × recordings
 (:meth:`Simulation.signals_now` on a time axis), so recording costs no Python per step.
 
-Covered: rigid spacecraft without wheels; a law that declares ``kernel`` and
-``kernel_gains`` (``mrp_feedback``, ``quaternion_pd``) and has no states; allocation,
+Covered: rigid spacecraft without wheels; a law in :data:`LAWS` (``mrp_feedback``,
+``quaternion_pd``: its ``kernel_gains`` name the gains in kernel order); allocation,
 saturation and distribution; no active fault, lag, observer, sensor noise or disturbance;
 RK4. Anything else (or a live switch that turns one of these on) runs the Python loop,
 which calls the same kernels through their generalized ufuncs; :func:`not_covered` says
@@ -112,11 +112,6 @@ def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, np.nda
     sim.k += n
     sim.t = sim.k * sim.h
     return (rec_steps, rec_x, rec_u, np.zeros((B, R, 3))) if record else None
-
-
-def segment_length(sim: "Simulation", limit: int) -> int:
-    """The most steps one compiled segment may take."""
-    return limit
 
 
 @kernel

@@ -300,7 +300,7 @@ class Simulation:
         self._apply_due_events()
         if compiled_loop.not_covered(self) is not None:
             return 0
-        return min(compiled_loop.segment_length(self, limit), self._steps_before_next_event())
+        return min(limit, self._steps_before_next_event())
 
     def _step_once(self) -> dict[str, Any]:
         self._apply_due_events()

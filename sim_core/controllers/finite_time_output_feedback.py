@@ -73,10 +73,6 @@ class FiniteTimeOutputFeedback(Controller):
     plants = frozenset({"rigid_spacecraft"})
     description = "Hu & Niu 2017 finite-time output-feedback law, eq. (65)"
 
-    #: the compiled closed loop's kernel and its gains in argument order
-    kernel = staticmethod(finite_time_output_feedback_into)
-    kernel_gains = ("k1", "k2", "kappa")
-
     def command(self, t, meas, ref, states):
         w = meas["omega"]
         h_w = self.plant.wheel_momentum(meas) if self.wheel_momentum_in_h else 0.0

@@ -47,8 +47,7 @@ class MRPFeedback(Controller):
     plants = frozenset({"rigid_spacecraft"})
     description = "Basilisk mrpFeedback (no integral), u = -K σ - P ω"
 
-    #: the compiled closed loop's kernel and its gains in argument order
-    kernel = staticmethod(mrp_feedback_into)
+    #: the gains in the order the compiled closed loop passes them to the kernel
     kernel_gains = ("K", "P")
 
     def command(self, t, meas, ref, states):

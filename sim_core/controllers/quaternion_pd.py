@@ -42,8 +42,7 @@ class QuaternionPD(Controller):
     plants = frozenset({"rigid_spacecraft"})
     description = "quaternion PD, u = -kp q_e,v - kd (ω - ω_r)"
 
-    #: the compiled closed loop's kernel and its gains in argument order
-    kernel = staticmethod(quaternion_pd_into)
+    #: the gains in the order the compiled closed loop passes them to the kernel
     kernel_gains = ("kp", "kd")
 
     def command(self, t, meas, ref, states):
