@@ -42,14 +42,21 @@ def entries() -> list[Entry]:
     return out
 
 
-def resolve(ref: str) -> Path:
-    """A file path, a scenario id, or a scenario name."""
-    p = Path(ref)
-    if p.is_file():
-        return p
+def _is_file(p: Path) -> bool:
+    try:
+        return p.is_file()
+    except (OSError, ValueError):  # a name too long for the file system, a NUL byte
+        return False
+
+
+def resolve(ref: str, files: bool = True) -> Path:
+    """A file path (only when ``files``: the command line may name any file, the REST API
+    only bundled scenarios), a bundled scenario id, or a scenario name."""
+    if files and _is_file(Path(ref)):
+        return Path(ref)
     root = scenarios_root()
     cand = root / (ref if ref.endswith(".yaml") else ref + ".yaml")
-    if cand.is_file():
+    if _is_file(cand) and (files or cand.resolve().is_relative_to(root.resolve())):
         return cand
     for e in entries():
         if e.name == ref:

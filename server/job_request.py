@@ -43,7 +43,7 @@ class ResolvedJob:
 def resolve_document(scenario: str | dict, variant: str | None, overrides: dict[str, Any]) -> dict:
     if isinstance(scenario, str):
         try:
-            doc = read_document(catalog.resolve(scenario))
+            doc = read_document(catalog.resolve(scenario, files=False))
         except ScenarioError as e:
             raise RequestError(422, [{"path": "scenario", "message": str(e)}]) from None
     else:

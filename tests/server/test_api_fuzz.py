@@ -44,6 +44,25 @@ def test_generated_requests(api_schema):
     assert sent["n"] >= 1000, sent
 
 
+def test_scenario_names_that_are_not_bundled_scenarios(fuzz_server, scenario_doc, tmp_path):
+    """A name too long for the file system, a NUL byte, a traversal and a server file that
+    is a valid scenario: each is an unknown scenario (422 on ``scenario``), never a 500 and
+    never a read of a file outside the bundled scenarios."""
+    import yaml
+
+    outside = tmp_path / "outside.yaml"
+    outside.write_text(yaml.safe_dump(scenario_doc("peers/basilisk_mrp_feedback")))
+    for name in ("T\u0337" * 200 + "o" * 300, "peers/basilisk\x00", "../../pyproject", str(outside),
+                 str(outside.with_suffix(""))):
+        r = httpx.post(f"{fuzz_server.url}/api/jobs", json={"scenario": name})
+        assert r.status_code == 422, (name[:40], r.status_code, r.text[:200])
+        assert r.json()["detail"][0]["path"] == "scenario"
+        assert "no such file or bundled scenario" in r.json()["detail"][0]["message"]
+    r = httpx.post(f"{fuzz_server.url}/api/jobs", json={"scenario": "peers/basilisk_mrp_feedback",
+                                                         "overrides": {"integrator.duration": 0.1}})
+    assert r.status_code in (200, 201, 202), r.text
+
+
 def test_hostile_bodies(fuzz_server):
     url = fuzz_server.url
     deep = "[" * 50_000 + "]" * 50_000
