@@ -36,6 +36,7 @@ from sim_core.math.compiled import kernel
 from sim_core.math.functions import clip_scalar
 from sim_core.math.quaternion import quat_normalize_into
 from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
+from sim_core.result import MemberStatus
 
 if TYPE_CHECKING:
     from sim_core.simulation import Simulation
@@ -51,16 +52,12 @@ def not_covered(sim: "Simulation") -> str | None:
         return f"integrator {sim.method}"
     if sim.plant.kind != "rigid_spacecraft" or sim.plant.wheels:
         return f"plant {sim.plant.kind}" + (" with wheels" if getattr(sim.plant, "wheels", False) else "")
-    if sim.x.shape[1] != 7:
-        return "state blocks beyond q and ω"
     if law.kind not in LAWS or law.state_shapes():
         return f"controller {law.kind}"
     if any(c.state_shapes() for c in sim.controllers.values()):
         return "a controller with states"
     if sim.observer is not None:
         return "an observer"
-    if (sim.att_noise is not None and sim.att_noise.enabled) or (sim.gyro is not None and sim.gyro.enabled):
-        return "sensor noise"
     if sim.att_noise is not None or sim.gyro is not None:
         return "a sensor model"
     if any(sim.faults.enabled):
@@ -69,13 +66,14 @@ def not_covered(sim: "Simulation") -> str | None:
         return "an actuator lag"
     if sim.disturbance.enabled and sim.disturbance.terms:
         return "a disturbance"
+    if sim.x.shape[1] != 7:  # what the checks above leave: q and ω only
+        return "state blocks beyond q and ω"
     return None
 
 
-def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
-    indices, states ``(B, R, n_x)``, stage-1 commands ``(B, R, 3)`` and disturbances
-    (zero: a covered scenario has none)."""
+    indices, states ``(B, R, n_x)`` and stage-1 commands ``(B, R, 3)``."""
     B = sim.B
     law = sim.controllers[sim.active]
     gains = np.stack([law.gains[g] for g in law.kernel_gains], axis=1)
@@ -105,13 +103,11 @@ def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, np.nda
     sim.x = x
     sim._held["u_cmd"] = u_held
     for b in np.flatnonzero(div_step >= 0):
-        from sim_core.result import MemberStatus
-
         sim.status[b] = MemberStatus("diverged", sim.layout.block_of(int(div_col[b])), float((div_step[b] + 1) * sim.h))
     sim.frozen = frozen
     sim.k += n
     sim.t = sim.k * sim.h
-    return (rec_steps, rec_x, rec_u, np.zeros((B, R, 3))) if record else None
+    return (rec_steps, rec_x, rec_u) if record else None
 
 
 @kernel
@@ -124,7 +120,10 @@ def _command(law, q, w, q_ref, w_ref, g, out, work):
 
 @kernel
 def _derivative(q, w, u, A, lim, D, n_ch, J, J_inv, ch, tau, zero3, dq, dw):
-    """ẋ of one member under command ``u``: channels ``sat(A u)``, torque ``D c``."""
+    """ẋ of one member under command ``u``: channels ``sat(A u)``, torque ``D c`` (the
+    chain's ``channels`` and ``to_plant`` without faults or lag). The products are written
+    out rather than calling ``matvec_into``: under a branch, an inlined kernel's array
+    arguments keep reference counts numba cannot prune, which made a step 5x slower."""
     for i in range(n_ch):
         if A.shape[0] > 0:
             c = 0.0

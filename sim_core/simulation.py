@@ -194,7 +194,6 @@ class Simulation:
         self.x = self.layout.pack(parts, B)
         self.status = [MemberStatus() for _ in range(B)]
         self.frozen = np.zeros(B, dtype=bool)
-        self._aux: dict[str, np.ndarray] | None = None
 
     def layout_plant(self, x: np.ndarray) -> dict[str, np.ndarray]:
         s = self.layout.unpack(x)
@@ -347,9 +346,8 @@ class Simulation:
             m = self._compiled_segment(end - self.k)
             if m > 0:
                 compiled_loop.advance(self, m, record=False)
-                self._aux = None
             else:
-                self._aux = self._step_once()
+                self._step_once()
 
     # ------------------------------------------------------------------ signals
 
@@ -565,10 +563,10 @@ class Simulation:
                 self.k += 1
                 self.t = self.k * self.h
             elif (m := self._compiled_segment(min(self.n_steps - self.k, self._record_block() * self.record_every))) > 0:
-                steps, X, U, d = compiled_loop.advance(self, m, record=True)
+                steps, X, U = compiled_loop.advance(self, m, record=True)
                 if len(steps):
                     with np.errstate(all="ignore"):
-                        sig = self.signals_now(self._recorded_aux(X, U, d), only=set(names) if names else None)
+                        sig = self.signals_now(self._recorded_aux(X, U), only=set(names) if names else None)
                     rec_t = steps * self.h
                 else:
                     sig = None
@@ -620,22 +618,16 @@ class Simulation:
     def _record_block(self) -> int:
         return max(8, min(512, _RECORD_BLOCK // self.B))
 
-    def _recorded_aux(self, X: np.ndarray, U: np.ndarray, d: np.ndarray) -> dict[str, Any]:
-        """The stage-1 signals of compiled recordings: states ``X`` (B, R, n_x), commands
-        ``U`` and disturbances ``d`` (B, R, 3) on a time axis after the member axis (the
-        covered loops have no active fault and no sensor model, so the rest follows)."""
-        plant_s, lag, obs_s, _ = self._split(X)
+    def _recorded_aux(self, X: np.ndarray, U: np.ndarray) -> dict[str, Any]:
+        """The stage-1 signals of compiled recordings: states ``X`` (B, R, n_x) and commands
+        ``U`` (B, R, 3) on a time axis after the member axis (a covered scenario has no
+        observer, sensor model, lag, active fault or disturbance, so the rest follows)."""
+        plant_s = self._split(X)[0]
         truth = self.plant.truth(plant_s)
-        meas, est = dict(truth), {}
-        if self.observer is not None:
-            est = self.observer.estimate(obs_s, meas)
-            if self.observer_on:
-                meas.update(est)
         demand = self.chain.channels(U)
-        delivered = lag if lag is not None else demand
-        return {"truth": truth, "meas": meas, "est": est, "command": U, "delivered": delivered,
-                "before_faults": delivered, "u_plant": self.chain.to_plant(delivered), "disturbance": d,
-                "controller_states": {}}
+        return {"truth": truth, "meas": dict(truth), "est": {}, "command": U, "delivered": demand,
+                "before_faults": demand, "u_plant": self.chain.to_plant(demand),
+                "disturbance": np.zeros(X.shape[:2] + self.plant.disturbance_shape), "controller_states": {}}
 
     def _step_once_keep_t(self):
         """One step; returns the stage-1 signals at the step's start time when that time is

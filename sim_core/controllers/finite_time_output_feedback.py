@@ -27,7 +27,7 @@ from pydantic import Field
 
 from sim_core.controllers._base import Controller
 from sim_core.math.compiled import gufunc, kernel
-from sim_core.math.functions import cross_into, sig_scalar
+from sim_core.math.functions import cross_into, matvec_into, sig_scalar
 from sim_core.math.quaternion import quat_error_into
 from sim_core.registry import ComponentParams, register
 from sim_core.types import PosFloat
@@ -46,11 +46,13 @@ def finite_time_output_feedback_into(q, w, q_ref, w_ref, k1, k2, kappa, J, h_whe
     for i in range(3):
         eta = sig_scalar(w_e[i], a) + k1a * q_e[i + 1]
         q_e[i] = -k2 * sig_scalar(eta, b) - inj[i]  # the wanted angular acceleration (q_e[:3] reused)
+    matvec_into(J, w_e, v3)
     for i in range(3):
-        v3[i] = J[i, 0] * w_e[0] + J[i, 1] * w_e[1] + J[i, 2] * w_e[2] + h_wheels[i]
-    cross_into(w_e, v3, out)
+        v3[i] += h_wheels[i]
+    cross_into(w_e, v3, out)  # ω × (J ω + h_w)
+    matvec_into(J, q_e, v3)  # J × the acceleration in q_e[:3]
     for i in range(3):
-        out[i] += J[i, 0] * q_e[0] + J[i, 1] * q_e[1] + J[i, 2] * q_e[2]
+        out[i] += v3[i]
 
 
 @gufunc("(n),(m),(n),(m),(),(),(),(m,m),(m),(m)->(m)")

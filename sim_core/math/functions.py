@@ -70,11 +70,15 @@ def sat_linear(x: ArrayLike, limit: ArrayLike, slope: ArrayLike = 1.0) -> NDArra
 
 
 @kernel
+def cross3(a0, a1, a2, b0, b1, b2):
+    """``a × b`` of two 3-vectors given by their components, as a tuple."""
+    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+
+
+@kernel
 def cross_into(a, b, out):
     """One member's ``a × b`` into ``out`` (which may be neither ``a`` nor ``b``)."""
-    out[0] = a[1] * b[2] - a[2] * b[1]
-    out[1] = a[2] * b[0] - a[0] * b[2]
-    out[2] = a[0] * b[1] - a[1] * b[0]
+    out[0], out[1], out[2] = cross3(a[0], a[1], a[2], b[0], b[1], b[2])
 
 
 @gufunc("(n),(n)->(n)")

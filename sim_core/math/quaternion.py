@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from sim_core.math.compiled import gufunc, kernel
-from sim_core.math.functions import cross
+from sim_core.math.functions import cross, cross3
 
 _EPS = 1e-12
 
@@ -28,14 +28,19 @@ def pure(v: ArrayLike) -> NDArray[np.float64]:
 
 
 @kernel
+def hamilton(p0, p1, p2, p3, q0, q1, q2, q3):
+    """``p ⊗ q`` of two quaternions given by their components, as a tuple (the one product
+    that :func:`quat_multiply`, :func:`quat_error` and :func:`quat_kinematics` share)."""
+    return (p0 * q0 - p1 * q1 - p2 * q2 - p3 * q3,
+            p0 * q1 + q0 * p1 + p2 * q3 - p3 * q2,
+            p0 * q2 + q0 * p2 + p3 * q1 - p1 * q3,
+            p0 * q3 + q0 * p3 + p1 * q2 - p2 * q1)
+
+
+@kernel
 def quat_multiply_into(p, q, out):
     """One member's ``p ⊗ q`` into ``out`` (which may be neither ``p`` nor ``q``)."""
-    p0, p1, p2, p3 = p[0], p[1], p[2], p[3]
-    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
-    out[0] = p0 * q0 - p1 * q1 - p2 * q2 - p3 * q3
-    out[1] = p0 * q1 + q0 * p1 + p2 * q3 - p3 * q2
-    out[2] = p0 * q2 + q0 * p2 + p3 * q1 - p1 * q3
-    out[3] = p0 * q3 + q0 * p3 + p1 * q2 - p2 * q1
+    out[0], out[1], out[2], out[3] = hamilton(p[0], p[1], p[2], p[3], q[0], q[1], q[2], q[3])
 
 
 @gufunc("(n),(n)->(n)")
@@ -75,12 +80,12 @@ def quat_canonical(q: ArrayLike) -> NDArray[np.float64]:
 @kernel
 def quat_rotate_into(q, v, out):
     """One member's ``vec(q ⊗ [0, v] ⊗ q*)`` into ``out``: ``v + q0 t + qv × t``, ``t = 2 qv × v``."""
-    t0 = 2.0 * (q[2] * v[2] - q[3] * v[1])
-    t1 = 2.0 * (q[3] * v[0] - q[1] * v[2])
-    t2 = 2.0 * (q[1] * v[1] - q[2] * v[0])
-    out[0] = v[0] + q[0] * t0 + (q[2] * t2 - q[3] * t1)
-    out[1] = v[1] + q[0] * t1 + (q[3] * t0 - q[1] * t2)
-    out[2] = v[2] + q[0] * t2 + (q[1] * t1 - q[2] * t0)
+    c0, c1, c2 = cross3(q[1], q[2], q[3], v[0], v[1], v[2])
+    t0, t1, t2 = 2.0 * c0, 2.0 * c1, 2.0 * c2
+    c0, c1, c2 = cross3(q[1], q[2], q[3], t0, t1, t2)
+    out[0] = v[0] + q[0] * t0 + c0
+    out[1] = v[1] + q[0] * t1 + c1
+    out[2] = v[2] + q[0] * t2 + c2
 
 
 @gufunc("(n),(m)->(m)")
@@ -92,14 +97,9 @@ def quat_rotate(q, v, out):
 @kernel
 def quat_error_into(q, q_ref, out):
     """One member's ``q_ref* ⊗ q``, canonical (``q_e0 >= 0``), into ``out``."""
-    r0, r1, r2, r3 = q_ref[0], -q_ref[1], -q_ref[2], -q_ref[3]
-    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
-    e0 = r0 * q0 - r1 * q1 - r2 * q2 - r3 * q3
+    e0, e1, e2, e3 = hamilton(q_ref[0], -q_ref[1], -q_ref[2], -q_ref[3], q[0], q[1], q[2], q[3])
     s = -1.0 if e0 < 0 else 1.0
-    out[0] = s * e0
-    out[1] = s * (r0 * q1 + q0 * r1 + r2 * q3 - r3 * q2)
-    out[2] = s * (r0 * q2 + q0 * r2 + r3 * q1 - r1 * q3)
-    out[3] = s * (r0 * q3 + q0 * r3 + r1 * q2 - r2 * q1)
+    out[0], out[1], out[2], out[3] = s * e0, s * e1, s * e2, s * e3
 
 
 @gufunc("(n),(n)->(n)")
@@ -147,12 +147,8 @@ def quat_angle(q: ArrayLike) -> NDArray[np.float64]:
 @kernel
 def quat_kinematics_into(q, w, out):
     """One member's ``q̇ = ½ q ⊗ [0, ω]`` into ``out``."""
-    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
-    w1, w2, w3 = w[0], w[1], w[2]
-    out[0] = -0.5 * (q1 * w1 + q2 * w2 + q3 * w3)
-    out[1] = 0.5 * (q0 * w1 + q2 * w3 - q3 * w2)
-    out[2] = 0.5 * (q0 * w2 + q3 * w1 - q1 * w3)
-    out[3] = 0.5 * (q0 * w3 + q1 * w2 - q2 * w1)
+    d0, d1, d2, d3 = hamilton(q[0], q[1], q[2], q[3], 0.0, w[0], w[1], w[2])
+    out[0], out[1], out[2], out[3] = 0.5 * d0, 0.5 * d1, 0.5 * d2, 0.5 * d3
 
 
 @gufunc("(n),(m)->(n)")

@@ -118,10 +118,8 @@ class FiniteTimeVelocityObserver(Observer):
         self.g1, self.g2, self.g3, self.theta, self.alpha = columns(params, "gamma1", "gamma2", "gamma3", "theta", "alpha")
         self.alpha1 = 2.0 * self.alpha - 1.0
         self.w0 = np.asarray([p.omega_hat0 for p in params], dtype=float)
-
-    def kernel_gains(self) -> np.ndarray:
-        """``(B, 5)``: γ1, γ2, γ3, θ, α per member, in :func:`observer_derivative_into`'s order."""
-        return np.concatenate([self.g1, self.g2, self.g3, self.theta, self.alpha], axis=1)
+        #: ``(B, 5)``: γ1, γ2, γ3, θ, α per member, in :func:`observer_derivative_into`'s order
+        self.kernel_gains = np.concatenate([self.g1, self.g2, self.g3, self.theta, self.alpha], axis=1)
 
     def state_shapes(self):
         return {"q_hat": (4,), "omega_hat": (3,)}
@@ -134,10 +132,11 @@ class FiniteTimeVelocityObserver(Observer):
 
     def estimate(self, states, meas):
         qt = self._qt(states, meas)
-        extra = (slice(None),) + (None,) * (qt.ndim - 2)  # gains against a time axis too
+        per_member = qt.shape[:1] + (1,) * (qt.ndim - 2)  # the (B, 1) gains against q̃'s loop axes
         return {
             "omega": states["omega_hat"],
-            "accel_injection": _injection(qt, qt[..., 1:], self.theta[:, 0][extra], self.g2[:, 0][extra], self.alpha1[:, 0][extra]),
+            "accel_injection": _injection(qt, qt[..., 1:], self.theta.reshape(per_member),
+                                          self.g2.reshape(per_member), self.alpha1.reshape(per_member)),
             "q_tilde": qt,
         }
 
@@ -145,7 +144,7 @@ class FiniteTimeVelocityObserver(Observer):
         u = self.plant.control_signals(plant_input)["torque"]
         h_w = np.broadcast_to(self.plant.wheel_momentum(meas), u.shape)
         dq, dw = observer_derivative(states["q_hat"], states["omega_hat"], meas["q"], u, h_w,
-                                     self.plant.J, self.plant.J_inv, self.kernel_gains())
+                                     self.plant.J, self.plant.J_inv, self.kernel_gains)
         return {"q_hat": dq, "omega_hat": dw}
 
     def normalize(self, states):
