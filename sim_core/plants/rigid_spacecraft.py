@@ -27,7 +27,7 @@ from pydantic import Field, model_validator
 from sim_core.actuators.wheel_friction import WheelFriction, WheelFrictionParams
 from sim_core.math import dcm_from_quat, quat_normalize
 from sim_core.math.compiled import gufunc, kernel
-from sim_core.math.functions import cross_into, matvec, matvec_into
+from sim_core.math.functions import cross_into, matvec
 from sim_core.math.quaternion import quat_kinematics_into
 from sim_core.plants._base import Plant, State
 from sim_core.registry import ComponentParams, register
@@ -39,13 +39,15 @@ from sim_core.types import FiniteFloat, Inertia, PosFloat, Quaternion, Vector3
 def rigid_body_derivative_into(q, w, torque, h_wheels, J, J_inv, dq, dw):
     """One member's ``q̇ = ½ q ⊗ [0, ω]`` and ``ω̇ = J⁻¹(τ - ω × (J ω + h_w))`` (eqs. 7-8) into
     ``dq`` and ``dw``; ``τ`` is the total body torque, ``h_w`` the wheels' momentum ``G J_w Ω``."""
-    matvec_into(J, w, dw)  # dw holds H = J ω + h_w, dq[:3] ω × H, then τ - ω × H (no scratch arrays)
-    for i in range(3):
-        dw[i] += h_wheels[i]
+    # the 3x3 products are written out: matvec_into's loops run to the matrix's shape, which
+    # the compiler cannot unroll, and this is the compiled loop's hottest line (+30% a step)
+    for i in range(3):  # dw holds H = J ω + h_w, dq[:3] ω × H, then τ - ω × H (no scratch arrays)
+        dw[i] = J[i, 0] * w[0] + J[i, 1] * w[1] + J[i, 2] * w[2] + h_wheels[i]
     cross_into(w, dw, dq)
     for i in range(3):
         dq[i] = torque[i] - dq[i]
-    matvec_into(J_inv, dq, dw)  # reads dq[:3]
+    for i in range(3):
+        dw[i] = J_inv[i, 0] * dq[0] + J_inv[i, 1] * dq[1] + J_inv[i, 2] * dq[2]
     quat_kinematics_into(q, w, dq)
 
 
