@@ -20,11 +20,14 @@ import time
 from pathlib import Path
 from typing import Sequence
 
-from attlab import catalog
+# Nothing here imports sim_core at module level: importing it loads (or builds) the kernel
+# cache, whose folder --cache-dir may still change (main() applies it first).
 
 
 def _cmd_list(args) -> int:
     from rich.console import Console
+
+    from attlab import catalog
     from rich.table import Table
 
     table = Table("id", "description", box=None, show_header=True)
@@ -66,6 +69,7 @@ def _cmd_run(args) -> int:
     from sim_core.batch import run_batch
     from sim_core.scenario import ScenarioError, apply_overrides, parse_override, read_document, validate
 
+    from attlab import catalog
     from attlab.output import write_all
 
     try:
@@ -177,8 +181,10 @@ def _cmd_serve(args) -> int:
     import uvicorn
 
     from server.config import ServerConfig
+    from sim_core import kernel_cache
     from web.app import create_lab_app
 
+    kernel_cache.ensure()  # load or build the kernels here, before any worker process starts
     cfg = dict(data_dir=Path(args.data), dask_address=args.dask, max_attempts=args.max_attempts,
                cors_origins=args.cors_origin or [])
     if args.workers:
@@ -199,6 +205,7 @@ def _cmd_serve(args) -> int:
 def _cmd_submit(args) -> int:
     from sim_core.scenario import ScenarioError, parse_override, read_document
 
+    from attlab import catalog
     from server.client import LabClient, LabError
 
     try:
@@ -246,12 +253,14 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--seed", type=int, default=None)
     r.add_argument("--out", default=None, help="write signals.csv, signals.npz and summary.json here")
     r.add_argument("--json", action="store_true", help="print the summary as JSON")
+    _add_cache_dir(r)
     r.set_defaults(func=_cmd_run)
     sub.add_parser("schema", help="print the scenario JSON Schema").set_defaults(func=_cmd_schema)
     v = sub.add_parser("verify", help="run the paper claims and compare with the paper")
     v.add_argument("refs", nargs="*", metavar="PAPER-or-FILE", help="paper folder (hu2017), scenario id or file")
     v.add_argument("--json", action="store_true")
     v.add_argument("--jobs", type=int, default=None, help="worker processes (default: one per core)")
+    _add_cache_dir(v)
     v.set_defaults(func=_cmd_verify)
     sv = sub.add_parser("serve", help="start the lab server (REST API, batch jobs, share links)")
     sv.add_argument("--host", default="127.0.0.1")
@@ -266,6 +275,7 @@ def build_parser() -> argparse.ArgumentParser:
     sv.add_argument("--max-sessions-per-client", type=int, default=5, help="live sessions one client address may hold")
     sv.add_argument("--idle-timeout", type=float, default=120.0, help="seconds before an unwatched live session is closed")
     sv.add_argument("--log-level", default="warning")
+    _add_cache_dir(sv)
     sv.set_defaults(func=_cmd_serve)
     sb = sub.add_parser("submit", help="submit a scenario to a lab server and download its results")
     sb.add_argument("file")
@@ -279,12 +289,25 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("paper")
     rp.add_argument("--out", required=True)
     rp.add_argument("--jobs", type=int, default=None)
+    _add_cache_dir(rp)
     rp.set_defaults(func=_cmd_report)
     return p
 
 
+def _add_cache_dir(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--cache-dir", default=None, metavar="DIR",
+                   help="keep compiled kernels here (default: $ATTLAB_CACHE_DIR or the user's cache folder)")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if getattr(args, "cache_dir", None):
+        if "sim_core" in sys.modules:
+            print("error: --cache-dir must be given before the lab's core is loaded", file=sys.stderr)
+            return 2
+        import os
+
+        os.environ["ATTLAB_CACHE_DIR"] = str(Path(args.cache_dir).resolve())
     return args.func(args)
 
 

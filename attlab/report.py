@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from attlab.verify import _run, claim_files, row_json
+from sim_core import kernel_cache
 from sim_core.claims import evaluate
 from sim_core.math import euler321_from_quat
 from sim_core.scenario import ScenarioError, read_document, validate
@@ -102,6 +103,7 @@ def write_report(paper: str, out: Path, jobs: int | None = None) -> Path:
         docs[str(p)] = (doc, sc)
         tasks += [(p, v) for v in (list(sc.variants) or [None])]
     results: dict[str, dict] = {str(p): {} for p in files}
+    kernel_cache.ensure()  # workers only ever read a sealed kernel cache
     with ProcessPoolExecutor(max_workers=max(1, min(jobs or 2, len(tasks)))) as pool:
         for path, variant, res in pool.map(_run, tasks):
             results[path][variant] = res

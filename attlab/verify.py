@@ -10,6 +10,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from attlab import catalog
+from sim_core import kernel_cache
 from sim_core.claims import ClaimRow, evaluate, needed_variants, run_variant
 from sim_core.scenario import ScenarioError, read_document, validate
 
@@ -44,6 +45,7 @@ def verify(refs: list[str], jobs: int | None = None) -> list[ClaimRow]:
         sc = validate(read_document(p), str(p))
         tasks += [(p, v) for v in needed_variants(sc)]
     jobs = max(1, min(jobs or os.cpu_count() or 1, len(tasks)))
+    kernel_cache.ensure()  # workers only ever read a sealed kernel cache
     results: dict[str, dict] = {str(p): {} for p in files}
     if jobs == 1:
         done = map(_run, tasks)

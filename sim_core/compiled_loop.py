@@ -95,7 +95,7 @@ def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, np.nda
     div_col = np.zeros(B, dtype=np.int64)
     x = np.array(sim.x, order="C")  # a new array, as a Python step makes: callers may hold views of the old
     frozen = sim.frozen.copy()
-    rigid_spacecraft_segment(
+    _segment(
         x, n, sim.k, sim.ctrl_every or 0, LAWS[law.kind], gains, sim.ref["q"], sim.ref["omega"],
         A, lim, D, n_ch, sim.plant.J, sim.plant.J_inv, sim.h, float(sim.limit),
         frozen, u_held, sim.record_every if record else 0, rec_x, rec_u, div_step, div_col,
@@ -108,6 +108,29 @@ def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, np.nda
     sim.k += n
     sim.t = sim.k * sim.h
     return (rec_steps, rec_x, rec_u) if record else None
+
+
+def _segment(x, n, k0, ctrl_every, law, gains, q_ref, w_ref, A, lim, D, n_ch, J, J_inv, h, limit,
+             frozen, u_held, rec_every, rec_x, rec_u, div_step, div_col) -> None:
+    """Call :func:`rigid_spacecraft_segment` with its one signature: C-contiguous float64
+    arrays (``x``, ``u_held`` and the recordings are written in place and made so by the
+    caller), boolean ``frozen``, int64 divergence arrays, Python ints and floats. One
+    signature means the kernel cache holds every version the lab calls, compiled once under
+    its lock (:func:`warm`), and no process ever compiles it outside that lock."""
+    f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    rigid_spacecraft_segment(x, int(n), int(k0), int(ctrl_every), int(law), f(gains), f(q_ref), f(w_ref),
+                             f(A), f(lim), f(D), int(n_ch), f(J), f(J_inv), float(h), float(limit), frozen,
+                             u_held, int(rec_every), rec_x, rec_u, div_step, div_col)
+
+
+def warm() -> None:
+    """Compile (or load) the segment kernel by calling it once on one member at rest."""
+    x = np.zeros((1, 7))
+    x[0, 0] = 1.0
+    e3 = np.eye(3)[None]
+    _segment(x, 1, 0, 0, 0, np.ones((1, 3)), x[:, :4], np.zeros((1, 3)), np.eye(3), np.ones(3), np.eye(3), 3,
+             e3, e3, 0.1, 1e6, np.zeros(1, dtype=bool), np.zeros((1, 3)), 1, np.empty((1, 1, 7)),
+             np.empty((1, 1, 3)), np.full(1, -1, dtype=np.int64), np.zeros(1, dtype=np.int64))
 
 
 @kernel

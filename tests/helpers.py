@@ -18,9 +18,11 @@ def free_port() -> int:
 
 
 class LabServer:
-    def __init__(self, data: Path, *args: str):
+    def __init__(self, data: Path, *args: str, env: dict[str, str] | None = None, start_timeout: float = 30.0):
         self.data = data
         self.args = list(args)
+        self.env = env
+        self.start_timeout = start_timeout
         self.port = free_port()
         self.url = f"http://127.0.0.1:{self.port}"
         self.proc = None
@@ -28,8 +30,8 @@ class LabServer:
     def start(self) -> "LabServer":
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "attlab.cli", "serve", "--port", str(self.port), "--data", str(self.data), *self.args],
-            stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, start_new_session=True)
-        end = time.monotonic() + 30
+            stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, start_new_session=True, env=self.env)
+        end = time.monotonic() + self.start_timeout
         while time.monotonic() < end:
             if self.proc.poll() is not None:
                 raise RuntimeError(f"server exited with {self.proc.returncode}")

@@ -9,34 +9,17 @@ the Python-stepped and the compiled runs share every line of math.
 ``error_model="numpy"``: a division by zero gives inf/nan (caught by the divergence
 check) instead of raising. ``inline="always"``: kernels are inlined into their callers (a
 call boundary with a dozen array arguments costs ten times the math). ``cache=True``: the
-machine code is kept on disk, so a new process loads it instead of compiling (about 12 s
-for the whole set on a fresh checkout). numba checks a cached function against its own
-file only, not against the kernels it inlined from other files, so the cache lives in a
-directory named for a digest of every source file of ``sim_core``: an edit anywhere
-compiles afresh instead of loading stale code.
+machine code is kept on disk, so a new process loads it instead of compiling; where, and
+how concurrent processes share it safely, is :mod:`sim_core.kernel_cache` (which every
+import of ``sim_core`` goes through before this module is loaded).
 """
 
 from __future__ import annotations
 
-import hashlib
-import os
 import re
-from pathlib import Path
 from typing import Callable
 
-
-def _cache_dir() -> str:
-    root = Path(__file__).resolve().parents[1]
-    digest = hashlib.sha256()
-    for f in sorted(root.rglob("*.py")):
-        digest.update(f.relative_to(root).as_posix().encode())
-        digest.update(f.read_bytes())
-    return str(root.parent / ".numba_cache" / digest.hexdigest()[:16])
-
-
-os.environ.setdefault("NUMBA_CACHE_DIR", _cache_dir())
-
-from numba import guvectorize, njit, vectorize  # noqa: E402  (reads NUMBA_CACHE_DIR on import)
+from numba import guvectorize, njit, vectorize
 
 kernel: Callable = njit(cache=True, error_model="numpy", nogil=True, inline="always")
 

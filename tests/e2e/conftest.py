@@ -15,6 +15,17 @@ ARGS = ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"
         "--disable-component-update", "--no-first-run", "--disable-sync"]
 
 
+def pytest_collection_modifyitems(config, items):
+    if Path(CHROMIUM).exists():
+        return
+    here = Path(__file__).parent
+    skip = pytest.mark.skip(reason=f"browser tests need Debian's chromium at {CHROMIUM}: apt-get install chromium "
+                                   "(scripts/test installs it when run as root), or set ATTLAB_CHROMIUM")
+    for item in items:
+        if here in Path(item.fspath).parents:
+            item.add_marker(skip)
+
+
 @pytest.fixture(scope="module")
 def lab(tmp_path_factory):
     s = LabServer(tmp_path_factory.mktemp("lab"), "--workers", "1").start()

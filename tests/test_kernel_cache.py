@@ -1,0 +1,164 @@
+"""The kernel cache survives what a fresh machine does to it (sim_core/kernel_cache.py).
+
+Real processes, real numba compilation, an empty cache folder of the test's own: several
+``attlab run`` processes started at the same moment on a cold cache (what ``attlab serve``,
+``attlab verify`` and two students' terminals do), and caches planted corrupt, foreign or
+half-built. Every process must exit 0 with the Basilisk peer's numbers."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tests.conftest import ROOT
+
+PEER = "peers/basilisk_mrp_feedback"
+# Basilisk's own final attitude for the peer scenario (tests/test_basilisk_crosscheck.py runs
+# Basilisk and checks it still gives this)
+Q_BASILISK = np.array([0.99699485, 0.02157983, -0.04219703, 0.06127802])
+
+
+def _env(cache_home: Path, **extra: str) -> dict[str, str]:
+    env = {k: v for k, v in os.environ.items() if k not in ("ATTLAB_CACHE_DIR", "NUMBA_CACHE_DIR")}
+    env.update(XDG_CACHE_HOME=str(cache_home), **extra)
+    return env
+
+
+def _start(scenario: str, env: dict[str, str]) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "attlab.cli", "run", scenario, "--json"], cwd=ROOT, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _finish(p: subprocess.Popen, what: str) -> dict:
+    out, err = p.communicate(timeout=600)
+    assert p.returncode == 0, f"{what}: exit {p.returncode} ({'signal ' + str(-p.returncode) if p.returncode < 0 else ''})\n{err[-2000:]}"
+    return {"summary": json.loads(out), "stderr": err}
+
+
+def _assert_peer(summary: dict, what: str) -> None:
+    assert summary["status"] == "done", what
+    np.testing.assert_allclose(summary["final"]["q"], Q_BASILISK, atol=1e-6, err_msg=what)
+
+
+def _kernel_dirs(cache_home: Path) -> list[Path]:
+    return [p for p in (cache_home / "attitude-lab" / "kernels").iterdir() if p.is_dir() and ".aside-" not in p.name]
+
+
+def test_concurrent_cold_starts_all_succeed(tmp_path):
+    """Three rounds: an empty cache, four processes at the same moment, then two more."""
+    for rnd in range(3):
+        home = tmp_path / f"round{rnd}"
+        env = _env(home)
+        first = [_start(PEER, env) for _ in range(4)]
+        for i, p in enumerate(first):
+            _assert_peer(_finish(p, f"round {rnd} process {i}")["summary"], f"round {rnd} process {i}")
+        then = [_start(PEER, env), _start("demos/spacecraft_slew", env)]
+        _assert_peer(_finish(then[0], f"round {rnd} later peer")["summary"], f"round {rnd} later peer")
+        assert _finish(then[1], f"round {rnd} slew")["summary"]["status"] == "done"
+        # the cache lives in the user's cache folder, sealed by its manifest, never in the tree
+        (d,) = _kernel_dirs(home)
+        assert (d / "MANIFEST.json").exists() and any(d.rglob("*.nbi"))
+    assert not (ROOT / ".numba_cache").exists()
+
+
+@pytest.fixture(scope="module")
+def sealed_cache(tmp_path_factory):
+    """A cache built once by a real run, copied fresh into each test that spoils it."""
+    home = tmp_path_factory.mktemp("sealed")
+    _assert_peer(_finish(_start(PEER, _env(home)), "building run")["summary"], "building run")
+    return home
+
+
+def _copy_of(sealed: Path, dest: Path) -> Path:
+    import shutil
+
+    shutil.copytree(sealed, dest)
+    (d,) = _kernel_dirs(dest)
+    return d
+
+
+def _data_files(d: Path) -> list[Path]:
+    return sorted(d.rglob("*.nbc"), key=lambda p: p.stat().st_size)
+
+
+def test_flipped_byte_in_cache_is_rebuilt(sealed_cache, tmp_path):
+    d = _copy_of(sealed_cache, tmp_path / "home")
+    victim = _data_files(d)[-1]
+    raw = bytearray(victim.read_bytes())
+    raw[len(raw) // 2] ^= 0xFF
+    victim.write_bytes(bytes(raw))
+    r = _finish(_start(PEER, _env(tmp_path / "home")), "run on a corrupted cache")
+    _assert_peer(r["summary"], "run on a corrupted cache")
+    assert "differs from its manifest" in r["stderr"] and "moved aside" in r["stderr"]
+    assert _finish(_start(PEER, _env(tmp_path / "home")), "next run")["stderr"].count("moved aside") == 0
+
+
+def test_mismatched_index_and_data_files_are_rebuilt(sealed_cache, tmp_path):
+    """numba issue 10128's state: each index points at another function's machine code. Loaded
+    as it is, this kills every process with a signal; the manifest catches it first."""
+    d = _copy_of(sealed_cache, tmp_path / "home")
+    a, b = _data_files(d)[-2:]
+    da, db = a.read_bytes(), b.read_bytes()
+    a.write_bytes(db)
+    b.write_bytes(da)
+    (d / "MANIFEST.json").unlink()  # and no manifest to go by: it must not be trusted either
+    r = _finish(_start(PEER, _env(tmp_path / "home")), "run on a swapped cache")
+    _assert_peer(r["summary"], "run on a swapped cache")
+    assert "interrupted build" in r["stderr"]
+
+
+def test_foreign_cache_file_is_rebuilt(sealed_cache, tmp_path):
+    """A file the build did not write (another numba, another machine, or a write outside the lock)."""
+    d = _copy_of(sealed_cache, tmp_path / "home")
+    nbi = next(d.rglob("*.nbi"))
+    (nbi.parent / ("stray." + nbi.name)).write_bytes(nbi.read_bytes())
+    r = _finish(_start(PEER, _env(tmp_path / "home")), "run on a foreign cache")
+    _assert_peer(r["summary"], "run on a foreign cache")
+    assert "written outside a build" in r["stderr"]
+
+
+def test_build_killed_half_way_is_rebuilt(tmp_path):
+    home = tmp_path / "home"
+    p = _start(PEER, _env(home))
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not list((home / "attitude-lab" / "kernels").glob("*/*/*.nbi")):
+        time.sleep(0.05)  # kill it once it has started writing the cache
+    p.send_signal(signal.SIGKILL)
+    p.wait(timeout=30)
+    (d,) = _kernel_dirs(home)
+    assert not (d / "MANIFEST.json").exists()
+    r = _finish(_start(PEER, _env(home)), "run after a killed build")
+    _assert_peer(r["summary"], "run after a killed build")
+
+
+def test_every_bundled_plant_and_law_leaves_the_cache_sealed(sealed_cache, tmp_path):
+    """No kernel is compiled outside the lock: after runs of every plant kind, observer, sensor
+    model and compiled law, the cache still matches the manifest its build wrote."""
+    home = tmp_path / "home"
+    d = _copy_of(sealed_cache, home)
+    before = (d / "MANIFEST.json").read_bytes()
+    procs = [_start(s, _env(home)) for s in ("demos/quadrotor_step", "demos/formation_sync", "demos/chaser_approach",
+                                             "hu2017/noise", "hu2011/normal", "peers/basilisk_mrp_feedback")]
+    for p in procs:
+        assert _finish(p, "a bundled run")["summary"]["status"] in ("done", "diverged")
+    code = "from sim_core import kernel_cache as k; print(k.problem())"
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=_env(home), capture_output=True, text=True)
+    assert out.stdout.strip() == "None", out.stdout + out.stderr
+    assert (d / "MANIFEST.json").read_bytes() == before
+
+
+def test_cache_dir_option_and_variable(tmp_path):
+    target = tmp_path / "elsewhere"
+    r = subprocess.run([sys.executable, "-m", "attlab.cli", "run", PEER, "--json", "--cache-dir", str(target)],
+                       cwd=ROOT, env=_env(tmp_path / "home"), capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert list(target.glob("kernels/*/MANIFEST.json"))
+    assert not (tmp_path / "home").exists()
