@@ -7,7 +7,8 @@ norm over the components, its largest |component| (``reduce: max_abs``), or one 
 - steady-state error: mean (``steady_state_error``) or maximum (``steady_state_max``) of ``y``
   over the final ``window`` seconds (default: last 10 %)
 - overshoot: ``max(0, max_t(-sgn(x_c(0)) x_c(t))) / |x_c(0)|`` per component, worst component;
-  ``crossing`` is the same excursion in the signal's own units (not divided by ``|x_c(0)|``)
+  ``crossing`` is the same excursion in the signal's own units (not divided by ``|x_c(0)|``),
+  and for a component that starts at zero it is measured against the side of its first departure
 - energy ``∫ ‖u‖² dt`` and effort ``∫ ‖u‖ dt`` (trapezoidal rule; up to ``until`` when given)
 - largest absolute component (``max_abs``, for per-axis bounds)
 - RMSE ``sqrt(mean y²)`` (over the final ``window`` when given), final value, maximum
@@ -45,15 +46,24 @@ def scalar_series(x: np.ndarray, component: int | None = None, agent: int | None
 
 
 def _excursion(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Per component ``(B, C)``: ``max(0, max_t(-sgn(x_c(0)) x_c(t)))`` and ``|x_c(0)|``
-    (a component starting at 0 has no excursion)."""
+    """Per component ``(B, C)``: ``max(0, max_t(-s_c x_c(t)))`` and ``|x_c(0)|``.
+
+    ``s_c`` is the side the component approaches zero from: ``sgn(x_c(0))``, or, for a
+    component that starts at zero (a regulated axis the others' motion pushes off its set
+    point), the sign of its first departure beyond ``1e-6`` of its largest magnitude. A
+    component that never leaves zero has no excursion."""
     x = x.reshape(x.shape[0], x.shape[1], -1)
-    x0 = x[:, :1, :]
-    return np.maximum(np.max(-np.sign(x0) * x, axis=1), 0.0), np.abs(x0[:, 0, :])
+    ax = np.abs(x)
+    thr = np.maximum(1e-6 * ax.max(axis=1, keepdims=True), 1e-300)
+    away = ax > thr
+    first = np.argmax(away, axis=1)[:, None, :]                       # first sample off zero
+    side = np.sign(np.take_along_axis(x, first, axis=1)) * away.any(axis=1, keepdims=True)
+    return np.maximum(np.max(-side * x, axis=1), 0.0), ax[:, 0, :]
 
 
 def crossing(x: np.ndarray) -> np.ndarray:
-    """Largest excursion past zero against the initial sign, in the signal's units, worst component."""
+    """Largest excursion past zero against the side it approaches from, in the signal's units,
+    worst component (a component that starts at zero: against its first departure)."""
     return _excursion(x)[0].max(axis=1)
 
 

@@ -55,3 +55,23 @@ def test_euler_path_length_of_straight_yaw():
     yaw2 = np.linspace(3.0, 3.4, 200)
     q2 = quat_from_euler321(np.stack([yaw2, 0 * yaw2, 0 * yaw2], -1))[None]
     assert euler_path_length(q2)[0] == pytest.approx(0.4, rel=1e-6)
+
+
+def test_crossing_sees_components_that_start_at_zero():
+    """A regulated axis that starts at zero, is pushed off and comes back through zero has a
+    crossing, measured against the side of its first departure; one that never crosses has none."""
+    from sim_core.metrics import crossing
+
+    t = np.linspace(0.0, 10.0, 2001)
+    bump = 0.3 * t * np.exp(-t)                       # leaves zero upwards and returns, no crossing
+    through = bump - 0.02 * np.exp(-0.5 * (t - 6.0) ** 2)   # the same, then dips 0.02-ish below zero
+    x = np.stack([np.zeros_like(t), bump, through], axis=-1)[None]
+    assert crossing(x[:, :, :2])[0] == 0.0
+    assert crossing(x)[0] == pytest.approx(-through.min(), rel=1e-12)
+    assert -through.min() > 0.015
+    # a component starting away from zero keeps its initial sign as the reference
+    y = np.exp(-t) * np.cos(2.0 * t)
+    assert crossing(y[None, :, None])[0] == pytest.approx(-y.min(), rel=1e-12)
+    # starting negative and departing negative: the excursion is above zero
+    assert crossing(-x)[0] == pytest.approx(-through.min(), rel=1e-12)
+    assert crossing(np.zeros((2, 5, 3))).tolist() == [0.0, 0.0]
