@@ -5,7 +5,8 @@
     attlab list
     attlab run FILE|ID [--set dotted.path=value ...] [--members N] [--seed S] [--out DIR] [--json]
     attlab schema
-    attlab verify [PAPER-or-FILE ...] [--json]
+    attlab verify [PAPER-or-FILE ...] [--json]   (exit 1 when a claim fails or a known mismatch holds)
+    attlab claims                              (the papers' claims counted by kind, as in the README)
     attlab report PAPER --out DIR
     attlab serve [--host 127.0.0.1] [--port 8000] [--data DIR] [--workers N] [--dask ADDRESS]
     attlab submit FILE [--server URL] [--members N] [--set ...] [--out DIR]
@@ -140,7 +141,7 @@ def _fmt(v) -> str:
 def _cmd_verify(args) -> int:
     from sim_core.scenario import ScenarioError
 
-    from attlab.verify import row_json, verify
+    from attlab.verify import claim_test, row_json, verify
 
     try:
         rows = verify(args.refs, jobs=args.jobs)
@@ -153,14 +154,24 @@ def _cmd_verify(args) -> int:
         from rich.console import Console
         from rich.table import Table
 
-        t = Table("case", "claim", "paper", "measured", "tolerance", "status", box=None)
+        t = Table("case", "claim", "kind", "paper", "measured", "test", "holds", "status", box=None)
         for r in rows:
-            style = {"reproduces": "green", "FAILED": "bold red", "known-mismatch": "yellow"}[r.status]
-            rel = {"approx": "±", "less_than": "<", "greater_than": ">", "within_factor": "×÷", "at_most": "≤"}[r.relation]
-            t.add_row(r.scenario, r.claim, _fmt(r.paper), _fmt(r.measured), f"{rel} {_fmt(r.tolerance)}",
-                      f"[{style}]{r.status}[/{style}]")
-        Console(width=140).print(t)
-    return 1 if any(r.status == "FAILED" for r in rows) else 0
+            style = {"holds": "green", "FAILED": "bold red", "mismatch": "yellow", "NOW-HOLDS": "bold magenta"}[r.status]
+            t.add_row(r.scenario, r.claim, r.kind, _fmt(r.paper), _fmt(r.measured), claim_test(r),
+                      "yes" if r.holds else "no", f"[{style}]{r.status}[/{style}]")
+        Console(width=160).print(t)
+        bad = [r for r in rows if not r.ok]
+        if bad:
+            print(f"{len(bad)} claim(s) not as declared: " + ", ".join(f"{r.scenario}:{r.claim} ({r.status})" for r in bad),
+                  file=sys.stderr)
+    return 1 if any(not r.ok for r in rows) else 0
+
+
+def _cmd_claims(args) -> int:
+    from attlab.verify import claims_table
+
+    print(claims_table())
+    return 0
 
 
 def _cmd_report(args) -> int:
@@ -285,6 +296,8 @@ def build_parser() -> argparse.ArgumentParser:
     sb.add_argument("--set", action="append", metavar="PATH=VALUE")
     sb.add_argument("--out", default=None)
     sb.set_defaults(func=_cmd_submit)
+    cl = sub.add_parser("claims", help="count the papers' claims by kind (the README's table), without running them")
+    cl.set_defaults(func=_cmd_claims)
     rp = sub.add_parser("report", help="the paper's figures as PNG and an index.html with the claims")
     rp.add_argument("paper")
     rp.add_argument("--out", required=True)

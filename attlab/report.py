@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from attlab.verify import _run, claim_files, row_json
+from attlab.verify import _run, claim_files, claim_test, row_json
 from sim_core import kernel_cache
 from sim_core.claims import evaluate
 from sim_core.math import euler321_from_quat
@@ -109,21 +109,23 @@ def write_report(paper: str, out: Path, jobs: int | None = None) -> Path:
             results[path][variant] = res
     parts = [f"<!doctype html><meta charset='utf-8'><title>{html.escape(paper)} reproduction</title>",
              "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}td,th{padding:2px 8px;border-bottom:1px solid #ddd}"
-             ".reproduces{color:#080}.FAILED{color:#c00;font-weight:bold}.known-mismatch{color:#a60}img{max-width:48%}</style>",
+             ".holds{color:#080}.FAILED{color:#c00;font-weight:bold}.mismatch{color:#a60}.NOW-HOLDS{color:#90c;font-weight:bold}"
+             "img{max-width:48%}</style>",
              f"<h1>{html.escape(paper)}: reproduction report</h1>"]
     for p in files:
         doc, sc = docs[str(p)]
         res = results[str(p)]
         rows, _ = evaluate(doc, str(p), res)
         parts.append(f"<h2>{html.escape(sc.name)}</h2><p>{html.escape(sc.description)}</p>")
-        parts.append("<table><tr><th>claim</th><th>paper says</th><th>paper</th><th>measured</th><th>relation</th>"
-                     "<th>status</th><th>reason</th></tr>")
+        parts.append("<table><tr><th>claim</th><th>kind</th><th>paper says</th><th>paper</th><th>measured</th><th>test</th>"
+                     "<th>holds</th><th>status</th><th>reason</th></tr>")
         for r in rows:
             d = row_json(r)
             meas = d.get("measured_text") or ("-" if d["measured"] is None else f"{d['measured']:.4g}")
             parts.append(
-                f"<tr><td>{html.escape(r.claim)}</td><td>{html.escape(r.quote)}</td><td>{'-' if r.paper is None else r.paper}</td>"
-                f"<td>{meas}</td><td>{html.escape(r.relation)} {r.tolerance:g}</td><td class='{r.status}'>{r.status}</td>"
+                f"<tr><td>{html.escape(r.claim)}</td><td>{html.escape(r.kind)}</td><td>{html.escape(r.quote)}</td>"
+                f"<td>{'-' if r.paper is None else r.paper}</td><td>{meas}</td><td>{html.escape(claim_test(r))}</td>"
+                f"<td>{'yes' if r.holds else 'no'}</td><td class='{r.status}'>{r.status}</td>"
                 f"<td>{html.escape(r.reason or '')}</td></tr>")
         parts.append("</table>")
         for f in sc.figures:

@@ -4,9 +4,17 @@ paper's value.
 A claim's ``metric`` names a metric of the scenario, qualified by variant when the case has
 variants (``pd.settling_time``), or the difference or ratio of two (``pd.energy -
 proposed.energy``, ``a.x / b.y``): a fixed two-operand grammar, never evaluated as code.
-Relations: ``approx`` (|measured - paper| <= tolerance), ``less_than`` /
-``greater_than`` (measured below / above the paper value, 0 when the paper gives none),
-``within_factor`` (paper / tolerance <= measured <= paper × tolerance, order-of-magnitude bands).
+Relations compare with the claim's reference (our ``bound`` if it has one, else the paper's
+value, else 0): ``approx`` (|measured - reference| <= tolerance), ``less_than`` /
+``greater_than`` (measured below / above the reference by more than the tolerance),
+``at_most`` (measured <= reference + tolerance), ``within_factor`` (reference / tolerance <=
+measured <= reference × tolerance).
+
+Every claim is evaluated, whatever its kind, and its row says whether it holds. The row's
+``status`` is what ``verify`` acts on: ``holds`` (a reproduces / calibrated / modified / check
+claim that holds), ``FAILED`` (one that does not), ``mismatch`` (a known mismatch that still
+does not hold) or ``NOW-HOLDS`` (a known mismatch that holds: a fix or a regression, and the
+file must say which). ``FAILED`` and ``NOW-HOLDS`` make ``verify`` exit non-zero.
 """
 
 from __future__ import annotations
@@ -30,15 +38,23 @@ _EXPR = re.compile(rf"^\s*({_TERM})\s*(?:([-/])\s*({_TERM}))?\s*$")
 class ClaimRow:
     scenario: str
     claim: str
+    kind: str  # reproduces | calibrated | modified | check | known-mismatch
     paper: float | None
+    bound: float | None
     measured: float | None
     tolerance: float
-    status: str  # reproduces | FAILED | known-mismatch
+    status: str  # holds | FAILED | mismatch | NOW-HOLDS
     relation: str
     metric: str
     holds: bool
     quote: str
+    figure: str | None
     reason: str | None
+
+    @property
+    def ok(self) -> bool:
+        """True when the row is as the scenario file declares it."""
+        return self.status in ("holds", "mismatch")
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -89,6 +105,26 @@ def value(results: dict[str | None, Result], expr: str, member: int = 0, aggrega
     return vals[0] - vals[1] if op == "-" else vals[0] / vals[1]
 
 
+def holds(relation: str, measured: float, ref: float, tolerance: float) -> bool:
+    """Whether ``measured`` satisfies ``relation`` against ``ref`` (see the module docstring)."""
+    finite = math.isfinite(measured)
+    if relation == "approx":
+        return finite and abs(measured - ref) <= tolerance
+    if relation == "at_most":
+        return finite and measured <= ref + tolerance
+    if relation == "within_factor":
+        return finite and ref > 0 and measured > 0 and ref / tolerance <= measured <= ref * tolerance
+    if relation == "less_than":
+        return measured < ref - tolerance if finite or measured == -math.inf else False
+    return measured > ref + tolerance if finite or measured == math.inf else False
+
+
+def status_of(kind: str, held: bool) -> str:
+    if kind == "known-mismatch":
+        return "NOW-HOLDS" if held else "mismatch"
+    return "holds" if held else "FAILED"
+
+
 def evaluate(doc: dict, source: str = "scenario", results: dict | None = None) -> tuple[list[ClaimRow], dict]:
     """Run what the claims need and return one row per claim (and the results)."""
     sc = validate(doc, source)
@@ -99,22 +135,10 @@ def evaluate(doc: dict, source: str = "scenario", results: dict | None = None) -
     rows = []
     for c in sc.claims:
         measured = value(results, c.metric, c.member, c.aggregate)
-        ref = c.paper if c.paper is not None else 0.0
         finite = math.isfinite(measured)
-        if c.relation == "approx":
-            holds = finite and abs(measured - ref) <= c.tolerance
-        elif c.relation == "at_most":
-            holds = finite and measured <= ref + c.tolerance
-        elif c.relation == "within_factor":
-            holds = finite and ref > 0 and measured > 0 and ref / c.tolerance <= measured <= ref * c.tolerance
-        elif c.relation == "less_than":
-            holds = measured < ref - c.tolerance if finite or measured == -math.inf else False
-        else:
-            holds = measured > ref + c.tolerance if finite or measured == math.inf else False
-        if c.status == "reproduces":
-            status = "reproduces" if holds else "FAILED"
-        else:
-            status = "known-mismatch"
-        rows.append(ClaimRow(sc.name, c.id, c.paper, measured if finite else (None if math.isnan(measured) else measured),
-                             c.tolerance, status, c.relation, c.metric, bool(holds), c.quote, c.reason))
+        held = bool(holds(c.relation, measured, c.reference, c.tolerance))
+        rows.append(ClaimRow(sc.name, c.id, c.kind, c.paper, c.bound,
+                             measured if finite else (None if math.isnan(measured) else measured),
+                             c.tolerance, status_of(c.kind, held), c.relation, c.metric, held, c.quote,
+                             c.figure, c.reason))
     return rows, results

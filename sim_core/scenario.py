@@ -129,7 +129,20 @@ class Dispersion(_Model):
     scale: Optional[list[FiniteFloat]] = Field(default=None, description="grid: per-component factor of the offset")
 
 
+CLAIM_KINDS = ("reproduces", "calibrated", "modified", "check", "known-mismatch")
+
+
 class Claim(_Model):
+    """One statement of the paper and the metric that tests it.
+
+    ``kind`` says what evidence the claim is: ``reproduces`` (the paper's number or comparison
+    under the paper's conditions, with a tolerance that could fail), ``calibrated`` (it holds
+    because we chose a free parameter for it; the reason says what was tuned and how sensitive
+    it is), ``modified`` (it holds for a scheme we changed or substituted, e.g. a stand-in),
+    ``check`` (true by construction: an implementation check, not a result) or
+    ``known-mismatch`` (the paper's statement does not hold here; the reason says why). Every
+    claim is evaluated whatever its kind."""
+
     id: str
     quote: str = Field(description="the paper's words")
     figure: Optional[str] = None
@@ -137,13 +150,29 @@ class Claim(_Model):
     member: int = 0
     aggregate: Literal["member", "mean", "max", "min", "median"] = Field(
         default="member", description="one member's metric, or the mean/max/min/median over members")
-    paper: Optional[FiniteFloat] = Field(default=None, description="the paper's value")
+    paper: Optional[FiniteFloat] = Field(default=None, description="the paper's value, as the paper gives it (null if it gives none)")
+    bound: Optional[FiniteFloat] = Field(
+        default=None, description="our threshold when it is not the paper's value (the claim tests against it; "
+        "the reason says where it comes from)")
     relation: Literal["approx", "less_than", "greater_than", "at_most", "within_factor"] = Field(
         default="approx",
-        description="at_most: measured <= paper + tolerance (hard bounds); within_factor: paper/tolerance <= measured <= paper*tolerance")
+        description="at_most: measured <= reference + tolerance (hard bounds); within_factor: reference/tolerance <= measured <= reference*tolerance")
     tolerance: NonNegFloat = Field(default=0.0, description="absolute tolerance for approx; margin for less/greater")
-    status: Literal["reproduces", "known-mismatch"]
+    kind: Literal[CLAIM_KINDS] = Field(description="what evidence the claim is: " + ", ".join(CLAIM_KINDS))
     reason: Optional[str] = None
+
+    @model_validator(mode="after")
+    def _reason(self):
+        if self.kind in ("known-mismatch", "calibrated", "modified") and not self.reason:
+            raise ValueError(f"claim {self.id}: a {self.kind} claim states its reason")
+        if self.bound is not None and not self.reason:
+            raise ValueError(f"claim {self.id}: a bound of ours states its reason")
+        return self
+
+    @property
+    def reference(self) -> float:
+        """The value the relation compares with: our bound if given, else the paper's, else 0."""
+        return self.bound if self.bound is not None else (self.paper if self.paper is not None else 0.0)
 
 
 class Figure(_Model):

@@ -19,10 +19,9 @@ def rows():
     return verify_rows("dong2016")
 
 
-def test_every_reproduces_claim_holds(rows):
-    declared = [r for r in rows if r["status"] != "known-mismatch"]
-    assert len(declared) >= 8
-    assert [r["claim"] for r in declared if r["status"] == "FAILED"] == []
+def test_every_claim_is_as_declared(rows):
+    assert [(r["claim"], r["status"]) for r in rows if not r["ok"]] == []
+    assert sum(r["kind"] == "reproduces" for r in rows) >= 4
     by = {r["claim"]: r for r in rows}
     assert 200 < by["R1"]["measured"] < 400 and 250 < by["R3"]["measured"] < 400
 

@@ -21,10 +21,11 @@ def rows():
     return verify_rows("hu2011")
 
 
-def test_every_reproduces_claim_holds(rows):
-    declared = [r for r in rows if r["status"] != "known-mismatch"]
-    assert len(declared) >= 25
-    assert [r for r in declared if r["status"] == "FAILED"] == []
+def test_every_claim_is_as_declared(rows):
+    assert [(r["scenario"], r["claim"], r["status"]) for r in rows if not r["ok"]] == []
+    assert sum(r["kind"] == "reproduces" for r in rows) >= 15
+    # the stuck-force rows read the injected fault back: checks, not results
+    assert {r["kind"] for r in rows if r["claim"] == "stuck-force"} == {"check"}
     by = {(r["scenario"], r["claim"]): r for r in rows}
     # ASMC's offset grows with the stuck value
     assert by[("hu2011_stuck_case_ii", "asmc-0.01")]["measured"] > by[("hu2011_stuck_case_i", "asmc-0.01")]["measured"]

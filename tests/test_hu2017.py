@@ -23,13 +23,25 @@ def verify_rows():
     return run_verify("hu2017")
 
 
-def test_every_reproduces_claim_holds(verify_rows):
-    declared = [r for r in verify_rows if r["status"] in ("reproduces", "FAILED")]
-    assert len(declared) >= 10
-    failed = [(r["scenario"], r["claim"], r["measured"]) for r in declared if r["status"] == "FAILED"]
-    assert not failed
+def test_every_claim_is_as_declared(verify_rows):
+    assert [(r["scenario"], r["claim"], r["measured"], r["status"]) for r in verify_rows if not r["ok"]] == []
     for r in verify_rows:
-        assert set(r) >= {"scenario", "claim", "paper", "measured", "tolerance", "status"}
+        assert set(r) >= {"scenario", "claim", "kind", "paper", "measured", "holds", "tolerance", "status"}
+    by = {(r["scenario"], r["claim"]): r for r in verify_rows}
+    # k1 and the PD-like gains were chosen for 17 s and 30 s: calibrated, with their sensitivity
+    assert {by[("hu2017_case_b", c)]["kind"] for c in ("B1", "B2", "B3", "B4")} == {"calibrated"}
+    assert by[("hu2017_case_b", "B1-k1")]["measured"] > 25.0 and by[("hu2017_case_b", "B2-pd")]["measured"] < 25.0
+    # A1-bound's 1.5 s is ours; the paper's value stays 0.2 s
+    ab = by[("hu2017_case_a", "A1-bound")]
+    assert ab["paper"] == 0.2 and ab["bound"] == 1.5 and ab["kind"] == "check"
+    # no comparison with the Ref. [23] stand-in counts as a reproduction
+    for r in verify_rows:
+        if "ref23" in r["metric"]:
+            assert r["kind"] in ("modified", "known-mismatch"), r["claim"]
+    # C5 no longer quotes Case B's 17 s
+    assert by[("hu2017_case_c", "C5")]["paper"] is None
+    # the noise case covers all three schemes
+    assert {"N1-pd_like-rotation", "N2-pd_like-cone", "N1-ref23-rotation", "N2-ref23-cone"} <= {c for _, c in by}
 
 
 def test_case_b_ordering_and_documented_mismatches(verify_rows):
@@ -39,10 +51,10 @@ def test_case_b_ordering_and_documented_mismatches(verify_rows):
     assert by[("hu2017_case_b", "B3")]["holds"] and by[("hu2017_case_b", "B4")]["holds"]
     # the observer's 0.2 s is documented as not reproduced, and really is not
     a1 = by[("hu2017_case_a", "A1")]
-    assert a1["status"] == "known-mismatch" and not a1["holds"] and 0.6 < a1["measured"] < 1.0
+    assert a1["kind"] == "known-mismatch" and not a1["holds"] and 0.6 < a1["measured"] < 1.0
     # the literal k1 = 10 does not converge
     lit = by[("hu2017_literal_gains", "L1")]
-    assert lit["status"] == "known-mismatch" and lit["measured"] is None and lit["measured_text"] == "never"
+    assert lit["kind"] == "known-mismatch" and lit["measured"] is None and lit["measured_text"] == "never"
 
 
 def test_verify_exit_code_fails_on_a_broken_claim(tmp_path, scenario_doc):

@@ -32,12 +32,21 @@ def rows():
     return verify_rows("mehrabian2015")
 
 
-def test_every_reproduces_claim_holds(rows):
-    declared = [r for r in rows if r["status"] != "known-mismatch"]
-    assert len(declared) >= 35
-    assert [(r["scenario"], r["claim"], r["measured"]) for r in declared if r["status"] == "FAILED"] == []
+def test_every_claim_is_as_declared(rows):
+    assert [(r["scenario"], r["claim"], r["measured"], r["status"]) for r in rows if not r["ok"]] == []
+    assert sum(r["kind"] == "reproduces" for r in rows) >= 25
     by = {(r["scenario"], r["claim"]): r for r in rows}
-    assert by[("mehrabian2015_monte_carlo", "V-437")]["status"] == "known-mismatch"
+    assert by[("mehrabian2015_monte_carlo", "V-437")]["kind"] == "known-mismatch"
+    # every one of P1-P5 is banded, at a factor 4, for the four schemes of Tables II-III
+    bands = [r for r in rows if r["claim"].startswith("band-")]
+    assert len(bands) == 20 and {r["tolerance"] for r in bands} == {4.0}
+    for r in bands:  # a miss is a known mismatch that says by how much
+        assert r["holds"] == (r["kind"] != "known-mismatch")
+        if not r["holds"]:
+            assert "times the paper's" in r["reason"]
+    # a trend claim needs its ratio 10 % past 1: Table III's P1 (ours 0.997, the paper's 0.17) does not reproduce
+    p1 = by[("mehrabian2015_monte_carlo", "III-P1")]
+    assert p1["kind"] == "known-mismatch" and 0.9 < p1["measured"] < 1.1
     # Table IV: without rate feedback every metric is worse
     for i in range(1, 6):
         assert by[("mehrabian2015_monte_carlo", f"IV-P{i}")]["measured"] > 1.0

@@ -105,11 +105,17 @@ def test_euler_rate_initial_condition_sets_body_rate(scenario_doc):
 
 def test_flight_step_and_observer_claims(verify_rows):
     by = {r["claim"]: r for r in verify_rows}
-    assert {"F1", "F2", "F3", "F4", "F5", "F6", "F7", "F8", "F9", "O1", "O2", "O3"} <= set(by)
-    failed = [(r["claim"], r["measured"]) for r in verify_rows if r["status"] == "FAILED"]
-    assert not failed
-    # the printed law cannot follow the paper's own step: it diverges (research §9 A9)
-    assert by["F7"]["status"] == "known-mismatch" and by["F7"]["measured_text"] == "never"
+    assert {"F1", "F3", "F4", "F5", "F6", "F7", "F8", "F9", "O1", "O2", "O3"} <= set(by)
+    assert "F2" not in by  # the 0.8° flight band is not claimed for a noise-free simulation
+    assert [(r["claim"], r["measured"], r["status"]) for r in verify_rows if not r["ok"]] == []
+    # every claim runs the rate-capped, χ3-floored law or an observer loop of ours
+    assert "reproduces" not in {r["kind"] for r in verify_rows}
+    # "without any overshoot": the modified law passes yaw's set point by about 0.09°
+    assert by["F3"]["kind"] == "known-mismatch" and 0.0005 < by["F3"]["measured"] < 0.0025
+    # O2's bound is ours and shorter than the run, so it can fail
+    assert by["O2"]["bound"] == 2.0
+    # the printed law cannot follow the paper's own step: it diverges
+    assert by["F7"]["kind"] == "known-mismatch" and by["F7"]["measured_text"] == "never"
     # the printed χ3 rule chatters: its torque RMS is far above the regularised law's
     assert by["F9"]["measured"] > 0.5
     # the exact-derivative observer converges in finite time like eq. (13) (1.2 s from (0, 0.1))

@@ -13,12 +13,12 @@ plant:
   leader: {kind: kepler, semi_major_axis: 7000000.0, eccentricity: 0.02, true_anomaly_deg: 10.0, mu: 3.986004e14}
   initial:
     q: [0.6245, 0.5, 0.5196, 0.3]               # Table 2 (norm 0.999992, normalised)
-    p: [-20.0, -50.0, -10.0]                    # m, follower frame (minus signs restored, research §11-D2)
+    p: [-20.0, -50.0, -10.0]                    # m, follower frame (minus signs lost in the text, restored)
     omega: [0, 0, 0]
     v: [0, 0, 0]
 reference:
   quaternion: [1, 0, 0, 0]
-  position: [0.0, -10.0, 0.0]                   # p_d (sign restored, research §11-D3)
+  position: [0.0, -10.0, 0.0]                   # p_d (sign lost in the text, restored)
 controller:
   kind: dual_quaternion_fault_tolerant
   alpha: 0.6666666666666666
@@ -73,25 +73,25 @@ figures:
   - {id: "Fig. 9", title: "Applied force (after faults)", signal: force, ylabel: "f (N)"}
 claims:
   - {id: R1, quote: "converges to [1,0,0,0] within 400 s", figure: "Fig. 2", metric: attitude_settle, paper: 400.0,
-     relation: less_than, status: reproduces, reason: "‖q_v‖ < 3e-3 thereafter (research: 268 s)"}
+     relation: less_than, kind: reproduces, reason: "‖q_v‖ < 3e-3 thereafter (research: 268 s)"}
   - {id: R1-ss, quote: "the steady-state error is less than 3e-3", figure: "Fig. 2", metric: steady_attitude, paper: 0.003,
-     relation: less_than, status: reproduces, reason: "max ‖q_v‖ over the last 200 s"}
+     relation: less_than, kind: reproduces, reason: "max ‖q_v‖ over the last 200 s"}
   - {id: R2-ss, quote: "it converges to [0,0,-5,0] within 400 s, and the steady-state error is less than 5e-5", figure: "Fig. 3",
-     metric: steady_dual_error, paper: 0.00005, relation: less_than, status: known-mismatch,
-     reason: "the residual is set by the unknown boundary layer Φ; with Φ = 0.01 attitude jitter on the 10 m arm leaves ~1e-4 (research §12.2, E2)"}
+     metric: steady_dual_error, paper: 0.00005, relation: less_than, kind: known-mismatch,
+     reason: "the residual is set by the unknown boundary layer Φ; with Φ = 0.01 attitude jitter on the 10 m arm leaves ~1e-4"}
   - {id: R3, quote: "p converge to [0, -10, 0] within 400 s", figure: "Fig. 4", metric: position_settle, paper: 400.0,
-     relation: less_than, status: reproduces, reason: "‖p - p_d‖ < 0.1 m thereafter (research: 309 s)"}
+     relation: less_than, kind: reproduces, reason: "‖p - p_d‖ < 0.1 m thereafter (research: 309 s)"}
   - {id: R3-ss, quote: "the steady-state error is less than 2e-4 m", figure: "Fig. 4", metric: steady_position, paper: 0.0002,
-     relation: less_than, status: known-mismatch, reason: "with Φ = 0.01 a ±7e-4 m oscillation remains (research §12.2); Φ is not in the paper"}
+     relation: less_than, kind: known-mismatch, reason: "with Φ = 0.01 a ±7e-4 m oscillation remains; Φ is not in the paper"}
   - {id: R4-s, quote: "both the real and dual part of s rapidly tend to the zero within 200 s", figure: "Fig. 7", metric: s_settle,
-     paper: 200.0, relation: less_than, status: reproduces}
+     paper: 200.0, relation: less_than, kind: reproduces}
   - {id: R4-s-dual, quote: "both the real and dual part of s rapidly tend to the zero within 200 s", figure: "Fig. 7", metric: s_dual_settle,
-     paper: 200.0, relation: less_than, status: known-mismatch, reason: "‖s'‖ < 1e-4 only after ~290 s with Table 2's c' = 0.03 (research §12.2, E1)"}
+     paper: 200.0, relation: less_than, kind: known-mismatch, reason: "‖s'‖ < 1e-4 only after ~290 s with Table 2's c' = 0.03"}
   - {id: R4-ss, quote: "the steady error is less than 1e-4", figure: "Fig. 7", metric: steady_s_dual, paper: 0.0001,
-     relation: less_than, status: reproduces}
+     relation: less_than, kind: reproduces}
   - {id: R6-force, quote: "the maximum output force is limited as 5 N", figure: "Fig. 9", metric: max_force, paper: 5.0,
-     relation: at_most, status: reproduces}
+     relation: at_most, kind: check, reason: "reads back the 5 N saturation of the actuator model"}
   - {id: R6-torque, quote: "the maximum output torque is limited as 1 N m", figure: "Fig. 8", metric: max_torque, paper: 1.0,
-     relation: at_most, status: reproduces}
+     relation: at_most, kind: check, reason: "reads back the 1 N m saturation of the actuator model"}
   - {id: R5, quote: "due to fault of actuators, the amplitudes of the outputs decrease", figure: "Fig. 9", metric: force_y_peak,
-     paper: 4.0, tolerance: 0.01, status: reproduces, reason: "the y force saturates at 5 N x 0.8 effectiveness = 4 N (Fig. 9's top)"}
+     paper: 4.0, tolerance: 0.01, kind: check, reason: "by construction: the y force saturates at 5 N x 0.8 effectiveness = 4 N (Fig. 9's top)"}

@@ -10,19 +10,19 @@ claims:
     metric: aismc.steady_error
     paper: 0.0001
     relation: less_than
-    status: reproduces
+    kind: reproduces
     reason: "max ‖q_v‖ over the last 20 s below 1e-4 (the research runs: 5e-8 to 9e-5 with these placeholders)"
   - id: aismc-vs-asmc
     quote: "the performance of the proposed design is better than the other two controllers"
     metric: asmc.steady_error / aismc.steady_error
     paper: 10.0
     relation: greater_than
-    status: reproduces
+    kind: reproduces
     reason: "ASMC has no integral term: a steady offset against the constant torque"
   - id: pid-vs-aismc
     quote: "for PID case, it exhibits poor performance in maneuvering"
     metric: pid.steady_error / aismc.steady_error
     paper: 1.0
     relation: greater_than
-    status: reproduces
+    kind: reproduces
     reason: "PID form and gains are ours"

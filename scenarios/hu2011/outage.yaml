@@ -12,28 +12,28 @@ claims:
     metric: aismc.steady_error
     paper: 0.0001
     relation: less_than
-    status: reproduces
+    kind: reproduces
     reason: "max ‖q_v‖ over the last 20 s below 1e-4 (the research runs: 5e-8 to 9e-5 with these placeholders)"
   - id: aismc-vs-asmc
     quote: "the performance of the proposed design is better than the other two controllers"
     metric: asmc.steady_error / aismc.steady_error
     paper: 10.0
     relation: greater_than
-    status: reproduces
+    kind: reproduces
     reason: "ASMC has no integral term: a steady offset against the constant torque"
   - id: pid-vs-aismc
     quote: "for PID case, it exhibits poor performance in maneuvering"
     metric: pid.steady_error / aismc.steady_error
     paper: 1.0
     relation: greater_than
-    status: reproduces
+    kind: reproduces
     reason: "PID form and gains are ours"
   - id: stuck-force
     quote: "(fault model) the ith thruster gets stuck at F_f,i from the fault time"
     metric: aismc.faulty_force_final
     paper: 0.0
     tolerance: 1.0e-12
-    status: reproduces
+    kind: check
     reason: "the delivered force of the faulty thruster equals the stuck value"
 metrics:
   - {name: steady_error, kind: steady_state_max, signal: attitude_error_vector, window: 20.0}

@@ -1,5 +1,5 @@
 # Hu & Niu (2017), ISA Transactions: the plant, actuator, disturbance and initial conditions
-# shared by every case (seed-000 §2, §6, Tables 1-2; research notes seed-000.md §8).
+# shared by every case (the paper's Section 5, Tables 1-2).
 plant:
   kind: rigid_spacecraft
   inertia: [[20, 1.2, 0.9], [1.2, 17, 1.4], [0.9, 1.4, 15]]        # kg·m², from the paper's Ref. [23]
@@ -13,7 +13,7 @@ plant:
     omega: [0, 0, 0]
 actuators:
   saturation: 1.0                                                  # |τ_i| <= 1 N·m
-  lag_time_constant: 0.05                                          # T_n not given: ours (research §2.4)
+  lag_time_constant: 0.05                                          # T_n not given: ours
 disturbance:
   terms:                                                           # d = 0.01 [sin t, cos t, sin 2t] N·m
     - {kind: sinusoid, amplitude: [0.01, 0.01, 0.01], frequency: [1, 1, 2], phase: [0, 1.5707963267948966, 0]}
@@ -23,7 +23,7 @@ controller: {kind: finite_time_output_feedback, k1: 1.0, k2: 15.0, kappa: 0.8666
 controller_options:
   pd_like: {kind: quaternion_pd, kp: 50.0, kd: 25.0}
   ref23_standin: {kind: ref23_standin, k3: 0.1, k4: 0.1, p1: 0.6}
-# Continuous-time plant and algorithms, RK4 at 0.01 s (research §6.4: converged for h <= 0.01;
+# Continuous-time plant and algorithms, RK4 at 0.01 s (converged for h <= 0.01;
 # the paper's "sampling time 0.1 s" is run separately in sampled_0p1s.yaml).
 integrator: {method: rk4, step: 0.01, duration: 50.0, record_every: 1}
 record: [q, omega, omega_hat, omega_error, wheel_speed, torque, command, attitude_error_vector, euler321]

@@ -3,7 +3,9 @@ name: hu2017_case_a
 description: >
   Hu & Niu 2017, Case A (Figs. 1-4): the proposed observer (19)-(20) against the Ref. [23]
   observer, both under the same PD-like law. Ref. [23]'s equations are not in the paper:
-  its variant runs a STAND-IN (research §5.2), so its numbers say nothing about Zou's scheme.
+  its variant runs a STAND-IN (a guess at its structure from the paper's Section 5.1), so its
+  numbers say nothing about Zou's scheme: a comparison with it that holds is `modified`, one
+  that does not a known mismatch.
 controller: {kind: quaternion_pd, kp: 50.0, kd: 25.0}
 variants:
   proposed_observer: {}
@@ -21,25 +23,26 @@ claims:
     metric: proposed_observer.observer_5pct
     paper: 0.2
     tolerance: 0.1
-    status: known-mismatch
+    kind: known-mismatch
     reason: >
       With the Table 2 gains (θ = 6) the error poles are -2.81 and -7.69 (slow time constant
       0.36 s): ‖ω̃‖ falls to 5 % of its initial value at about 0.8 s; 0.2 s would take θ ≈ 24.
   - id: A1-bound
-    quote: "(our bound) the proposed observer converges well within 1.5 s"
+    quote: "the estimation errors of angular velocity ... converge to the neighborhood of the equilibrium after roughly 0.2 s (our bound: ‖ω̃‖ < 1e-3 within 1.5 s)"
     figure: "Fig. 1"
     metric: proposed_observer.observer_1e3
-    paper: 1.5
+    paper: 0.2
+    bound: 1.5
     relation: less_than
-    status: reproduces
-    reason: "regression guard on the reconstructed observer (research §11: assert < 1.5 s)"
+    kind: check
+    reason: "regression guard on the reconstructed observer: the 1.5 s is ours, the paper says 0.2 s (A1)"
   - id: A2
     quote: "whereas the observer in Ref. [23] takes around 0.5 s"
     figure: "Fig. 1"
     metric: ref23_standin_observer.observer_5pct
     paper: 0.5
     tolerance: 0.1
-    status: known-mismatch
+    kind: known-mismatch
     reason: "Ref. [23]'s observer is not in the paper; the stand-in is a guess at its structure"
   - id: A3
     quote: "the plots of control torques of different schemes are similar due to the same controller"
@@ -47,5 +50,5 @@ claims:
     metric: ref23_standin_observer.energy / proposed_observer.energy
     paper: 1.0
     tolerance: 0.05
-    status: reproduces
-    reason: "tested as equal energy within 5 %, against the stand-in observer"
+    kind: modified
+    reason: "tested as equal energy within 5 %, against our stand-in of the Ref. [23] observer (not Ref. [23] itself)"

@@ -3,8 +3,9 @@ name: hu2017_case_c
 description: >
   Hu & Niu 2017, Case C (Figs. 9-14): the full proposed scheme (observer (19)-(20) + law
   (65), k1 = 1.0) against the Ref. [23] scheme. Ref. [23] is not in the paper: its variant is
-  a STAND-IN observer and controller (research §5.2), so every comparison with it is marked
-  known-mismatch whatever it shows.
+  a STAND-IN observer and controller (our guess at its structure), so no comparison with it
+  reproduces the paper: one that holds is `modified` (it holds against our stand-in), one that
+  does not is a known mismatch.
 variants:
   proposed: {}
   ref23_standin:
@@ -24,7 +25,7 @@ claims:
     metric: proposed.observer_5pct
     paper: 0.2
     tolerance: 0.1
-    status: known-mismatch
+    kind: known-mismatch
     reason: "as A1: with θ = 6 the observer needs about 0.8 s to reach 5 % of its initial error"
   - id: C2
     quote: "the angular velocity estimation derived from the observer in Ref. [23] converges after 0.3 s but with severe oscillations"
@@ -32,27 +33,34 @@ claims:
     metric: ref23_standin.observer_5pct
     paper: 0.3
     tolerance: 0.1
-    status: known-mismatch
-    reason: "Ref. [23] is not in the paper (stand-in); the paper also says 0.5 s for the same observer in Case A"
+    kind: modified
+    reason: "holds for our stand-in of the Ref. [23] observer only (not given by the paper; the paper also says 0.5 s for the same observer in Case A); the 'severe oscillations' are not tested"
   - id: C3
     quote: "the energy consumption of proposed scheme is less than that of scheme in Ref. [23] during each period"
     figure: "Fig. 12"
     metric: ref23_standin.energy - proposed.energy
     relation: greater_than
-    status: known-mismatch
-    reason: "not testable: Ref. [23] is unknown; the stand-in's result agrees or not by chance"
+    kind: modified
+    reason: "holds against our stand-in of Ref. [23] only: Ref. [23] is not given, so this says nothing about Zou's scheme"
   - id: C4
     quote: "with proposed scheme, the Euler angle of the three-dimensional trajectory path is shorter"
     figure: "Fig. 13"
     metric: ref23_standin.euler_path - proposed.euler_path
     relation: greater_than
-    status: known-mismatch
-    reason: "not testable: Ref. [23] is unknown (stand-in); 3-2-1 Euler angles assumed"
+    kind: modified
+    reason: "holds against our stand-in of Ref. [23] only (Ref. [23] is not given); 3-2-1 Euler angles assumed"
   - id: C5
-    quote: "(proposed scheme) the attitude reaches stability (as Case B)"
+    quote: "Figs. 10 and 11 show the time responses for the two schemes, and it can be obviously descried that the proposed scheme has the faster transient response with higher accuracy"
+    figure: "Fig. 10"
+    metric: ref23_standin.qv_settle - proposed.qv_settle
+    relation: greater_than
+    kind: modified
+    reason: "attitude settling (‖q_v‖ < 1e-3 thereafter) against our stand-in of Ref. [23] only"
+  - id: C5-settle
+    quote: "(no number for Case C) the proposed scheme's attitude settles (our bound: ‖q_v‖ < 1e-3 within 20 s, near Case B's 17 s)"
     figure: "Fig. 10"
     metric: proposed.qv_settle
-    paper: 17.0
-    tolerance: 3.0
-    status: reproduces
-    reason: "‖q_v‖ < 1e-3 thereafter; research measured 17.5 s"
+    bound: 20.0
+    relation: less_than
+    kind: check
+    reason: "regression guard: the paper gives no settling time for Case C; 20 s is ours"

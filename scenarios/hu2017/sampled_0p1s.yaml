@@ -3,7 +3,7 @@ name: hu2017_sampled_0p1s
 description: >
   Hu & Niu 2017 with the controller sampled at the paper's "sampling time 0.1 s" (zero-order
   hold; plant, lag and observer still at 0.01 s): a sensitivity case. The proposed law
-  chatters (research §9 item 3), against the continuous-time run.
+  chatters, against the continuous-time run.
 variants:
   continuous: {}
   sampled: {integrator: {control_period: 0.1}}
@@ -15,11 +15,12 @@ claims:
     metric: sampled.steady_omega
     paper: 0.001
     relation: less_than
-    status: known-mismatch
-    reason: "with a 0.1 s zero-order hold the law chatters: steady ‖ω‖ ≈ 8e-3 rad/s and E(50) ≈ 90 (research, at h = 0.005 s: 5.8e-3 and 91)"
+    kind: known-mismatch
+    reason: "with a 0.1 s zero-order hold the law chatters: steady ‖ω‖ ≈ 8e-3 rad/s and E(50) ≈ 90 (at h = 0.005 s: 5.8e-3 and 91)"
   - id: S1-guard
     quote: "(regression guard) sampling at 0.1 s costs far more energy than the continuous-time law"
     metric: sampled.energy / continuous.energy
-    paper: 1.5
+    bound: 1.5
     relation: greater_than
-    status: reproduces
+    kind: check
+    reason: "regression guard: the factor 1.5 is ours"

@@ -4,8 +4,8 @@
 name: mehrabian2015_formation
 description: 'Mehrabian & Khorasani 2015, four spacecraft on the ring 1-2-3-4-1 (Figs. 4-7), SC1 the only one that sees the
   reference: the distributed bounded laws with rate feedback and exchange (37)/(38) and without (40)/(41), both Table I gain
-  sets, the paper''s initial conditions (three members start 180° away). Leader sign and additive form corrected (research
-  §2.3); J_j = diag(20, 20, 30) as in the paper.'
+  sets, the paper''s initial conditions (three members start 180° away). Leader sign and additive form corrected (the printed
+  leader law (37) diverges and its multiplied coupling breaks the Table I bounds); J_j = diag(20, 20, 30) as in the paper.'
 plant:
   kind: formation
   agents:
@@ -105,42 +105,42 @@ figures:
   ylabel: δq̄_j
 claims:
 - {id: set1_rate-leader-bound, quote: 'the bounds on the control efforts are ensured and respected (Table I: leader 80 N·m)',
-  metric: set1_rate.leader_max_torque, paper: 80.0, relation: at_most, tolerance: 1.0e-09, status: reproduces, reason: hard
+  metric: set1_rate.leader_max_torque, paper: 80.0, relation: at_most, tolerance: 1.0e-09, kind: check, reason: hard
     per-axis bound α + 2λ of the corrected law}
 - {id: set1_rate-follower-bound, quote: '(Table I: followers 60 N·m)', metric: set1_rate.follower_max_torque, paper: 60.0,
-  relation: at_most, tolerance: 1.0e-09, status: reproduces, reason: hard per-axis bound 2λ}
+  relation: at_most, tolerance: 1.0e-09, kind: check, reason: hard per-axis bound 2λ}
 - {id: set1_rate-set-point, quote: the attitude and angular velocity synchronization and set-point tracking have been achieved,
-  metric: set1_rate.final_station_error, paper: 0.1, relation: less_than, status: reproduces, reason: '‖δq̄‖ over all members
+  metric: set1_rate.final_station_error, paper: 0.1, relation: less_than, kind: reproduces, reason: '‖δq̄‖ over all members
     below 0.1 in the last 10 s of 400 s (Set #2 with rate feedback is the slowest)'}
 - {id: set1_rate-sync, quote: the attitude ... synchronization ... achieved, metric: set1_rate.final_sync_error, paper: 0.01,
-  relation: less_than, status: reproduces}
+  relation: less_than, kind: reproduces}
 - {id: set1_velocity_free-leader-bound, quote: 'the bounds on the control efforts are ensured and respected (Table I: leader
-    80 N·m)', metric: set1_velocity_free.leader_max_torque, paper: 80.0, relation: at_most, tolerance: 1.0e-09, status: reproduces,
+    80 N·m)', metric: set1_velocity_free.leader_max_torque, paper: 80.0, relation: at_most, tolerance: 1.0e-09, kind: check,
   reason: hard per-axis bound α + 2λ of the corrected law}
 - {id: set1_velocity_free-follower-bound, quote: '(Table I: followers 60 N·m)', metric: set1_velocity_free.follower_max_torque,
-  paper: 60.0, relation: at_most, tolerance: 1.0e-09, status: reproduces, reason: hard per-axis bound 2λ}
+  paper: 60.0, relation: at_most, tolerance: 1.0e-09, kind: check, reason: hard per-axis bound 2λ}
 - {id: set1_velocity_free-set-point, quote: the attitude and angular velocity synchronization and set-point tracking have
-    been achieved, metric: set1_velocity_free.final_station_error, paper: 0.1, relation: less_than, status: reproduces, reason: '‖δq̄‖
+    been achieved, metric: set1_velocity_free.final_station_error, paper: 0.1, relation: less_than, kind: reproduces, reason: '‖δq̄‖
     over all members below 0.1 in the last 10 s of 400 s (Set #2 with rate feedback is the slowest)'}
 - {id: set1_velocity_free-sync, quote: the attitude ... synchronization ... achieved, metric: set1_velocity_free.final_sync_error,
-  paper: 0.01, relation: less_than, status: reproduces}
+  paper: 0.01, relation: less_than, kind: reproduces}
 - {id: set2_rate-leader-bound, quote: 'the bounds on the control efforts are ensured and respected (Table I: leader 8 N·m)',
-  metric: set2_rate.leader_max_torque, paper: 8.0, relation: at_most, tolerance: 1.0e-09, status: reproduces, reason: hard
+  metric: set2_rate.leader_max_torque, paper: 8.0, relation: at_most, tolerance: 1.0e-09, kind: check, reason: hard
     per-axis bound α + 2λ of the corrected law}
 - {id: set2_rate-follower-bound, quote: '(Table I: followers 6 N·m)', metric: set2_rate.follower_max_torque, paper: 6.0,
-  relation: at_most, tolerance: 1.0e-09, status: reproduces, reason: hard per-axis bound 2λ}
+  relation: at_most, tolerance: 1.0e-09, kind: check, reason: hard per-axis bound 2λ}
 - {id: set2_rate-set-point, quote: the attitude and angular velocity synchronization and set-point tracking have been achieved,
-  metric: set2_rate.final_station_error, paper: 0.1, relation: less_than, status: reproduces, reason: '‖δq̄‖ over all members
+  metric: set2_rate.final_station_error, paper: 0.1, relation: less_than, kind: reproduces, reason: '‖δq̄‖ over all members
     below 0.1 in the last 10 s of 400 s (Set #2 with rate feedback is the slowest)'}
 - {id: set2_rate-sync, quote: the attitude ... synchronization ... achieved, metric: set2_rate.final_sync_error, paper: 0.01,
-  relation: less_than, status: reproduces}
+  relation: less_than, kind: reproduces}
 - {id: set2_velocity_free-leader-bound, quote: 'the bounds on the control efforts are ensured and respected (Table I: leader
-    8 N·m)', metric: set2_velocity_free.leader_max_torque, paper: 8.0, relation: at_most, tolerance: 1.0e-09, status: reproduces,
+    8 N·m)', metric: set2_velocity_free.leader_max_torque, paper: 8.0, relation: at_most, tolerance: 1.0e-09, kind: check,
   reason: hard per-axis bound α + 2λ of the corrected law}
 - {id: set2_velocity_free-follower-bound, quote: '(Table I: followers 6 N·m)', metric: set2_velocity_free.follower_max_torque,
-  paper: 6.0, relation: at_most, tolerance: 1.0e-09, status: reproduces, reason: hard per-axis bound 2λ}
+  paper: 6.0, relation: at_most, tolerance: 1.0e-09, kind: check, reason: hard per-axis bound 2λ}
 - {id: set2_velocity_free-set-point, quote: the attitude and angular velocity synchronization and set-point tracking have
-    been achieved, metric: set2_velocity_free.final_station_error, paper: 0.1, relation: less_than, status: reproduces, reason: '‖δq̄‖
+    been achieved, metric: set2_velocity_free.final_station_error, paper: 0.1, relation: less_than, kind: reproduces, reason: '‖δq̄‖
     over all members below 0.1 in the last 10 s of 400 s (Set #2 with rate feedback is the slowest)'}
 - {id: set2_velocity_free-sync, quote: the attitude ... synchronization ... achieved, metric: set2_velocity_free.final_sync_error,
-  paper: 0.01, relation: less_than, status: reproduces}
+  paper: 0.01, relation: less_than, kind: reproduces}

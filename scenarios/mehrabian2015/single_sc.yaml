@@ -44,16 +44,16 @@ figures:
 - {id: Fig. 3, title: Angular velocity errors, signal: omega, ylabel: δω (rad/s)}
 claims:
 - {id: S1-bound-29, quote: the constraint on the maximum control effort is satisfied by all the three controllers, figure: Fig.
-    1, metric: rate_feedback.max_axis_torque, paper: 1.0, relation: at_most, tolerance: 1.0e-09, status: reproduces, reason: 'per-axis
+    1, metric: rate_feedback.max_axis_torque, paper: 1.0, relation: at_most, tolerance: 1.0e-09, kind: check, reason: 'per-axis
     |u_r| <= 1 (hard bound of (29) with α = 0.5, β = 1)'}
 - {id: S1-bound-34, quote: the constraint on the maximum control effort is satisfied by all the three controllers, figure: Fig.
-    1, metric: velocity_free.max_axis_torque, paper: 1.0, relation: at_most, tolerance: 1.0e-09, status: reproduces, reason: (34)
+    1, metric: velocity_free.max_axis_torque, paper: 1.0, relation: at_most, tolerance: 1.0e-09, kind: reproduces, reason: (34)
     is not strictly bounded by 1 per axis (Ē'Sat can reach √3) but stays below it here}
 - {id: S1-rest-29, quote: (29) brings the SC into rest, figure: Fig. 2, metric: rate_feedback.final_error, paper: 0.001, relation: less_than,
-  status: reproduces}
+  kind: reproduces}
 - {id: S1-rest-34, quote: (34) brings the SC into rest, figure: Fig. 2, metric: velocity_free.final_error, paper: 0.01, relation: less_than,
-  status: reproduces, reason: 'research: ‖δq̄‖(100 s) = 1.9e-3'}
+  kind: reproduces, reason: 'research: ‖δq̄‖(100 s) = 1.9e-3'}
 - {id: S1-faster, quote: 'our proposed constrained controllers (29) and (34) ... bring the SC into rest considerably faster
     when compared to the controller proposed in [13], [20]', figure: Fig. 2, metric: tayebi_standin.settle_1e2 - velocity_free.settle_1e2,
-  relation: greater_than, status: known-mismatch, reason: the baseline is a stand-in (its equations are not in the paper);
-    the comparison says nothing about Tayebi's law}
+  relation: greater_than, kind: modified, reason: 'holds against our stand-in of the baseline [13], [20] only (its equations
+    are not in the paper): the comparison says nothing about Tayebi''s law'}

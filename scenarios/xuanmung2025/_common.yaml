@@ -1,5 +1,5 @@
 # Xuan-Mung et al. (2025), Mathematics 13(11) 1810: the quadrotor, observer and law shared by
-# every case (seed-001 §4, Tables 1-2; research notes seed-001.md §5, §8). Table 1 inertias
+# every case (the paper's Section 4, Tables 1-2). Table 1 inertias
 # and arm length; the plus-configuration mixer (41) with our signs; Table 2 gains with the
 # equations' naming (k11, k12 on e1; k21, k22 on e2). What the paper leaves out (step,
 # duration, observer and filter start, the derivative the observer needs) is ours and named.

@@ -3,12 +3,12 @@ name: xuanmung2025_fig2_grid
 description: >
   Xuan-Mung et al. 2025, §4.2, Fig. 2 and Table 3 (simulation row): regulation to zero from
   345 initial conditions, attitudes -35…35° (15 levels) × Euler rates -44…44°/s (23 levels),
-  the grid of the research notes with its corners, run as one batch. Member i starts at
+  a grid that includes the corners of the paper's ±35°/±44°/s range, run as one batch. Member i starts at
   Θ = a·(1, -1, 1), Θ̇ = r·(1, 1, -1) with a = level i // 23, r = level i mod 23, so the three
   axes cover (a, r), (-a, r) and (a, -r); a single run (and the live lab) starts at the
-  corner a = 35°, r = 44°/s. The observer takes η̇2 exactly (the research
-  notes' ideal loop): with the delayed derivative, near-constraint starts fail (research
-  §10 item 6). Step 1e-5 s, needed near the constraints (1e-4 violates them).
+  corner a = 35°, r = 44°/s. The observer takes η̇2 exactly (an ideal
+  loop the paper does not describe, so every claim here is `modified`): with the delayed
+  derivative, near-constraint starts fail. Step 1e-5 s, needed near the constraints (1e-4 violates them).
 plant:   # the nominal (single, live) run is the hardest corner; the grid offsets reach the rest
   initial: {euler_deg: [35, -35, 35], euler_rate_deg: [44, 44, -44]}
 observer: {derivative: exact}
@@ -31,8 +31,8 @@ claims:
     aggregate: max
     paper: 0.6283185307179586          # 36°, rad
     relation: less_than
-    status: reproduces
-    reason: "every member, every sample; the research runs peaked at 35.17°"
+    kind: modified
+    reason: "every member, every sample; earlier runs peaked at 35.17°"
   - id: G2
     quote: "(the angular rates) do not exceed such limits"
     figure: "Fig. 2b"
@@ -40,8 +40,8 @@ claims:
     aggregate: max
     paper: 0.7853981633974483          # 45°/s on Θ̇, rad/s
     relation: less_than
-    status: reproduces
-    reason: "the design constrains the Euler rates Θ̇ (research §4.6)"
+    kind: modified
+    reason: "the design constrains the Euler rates Θ̇ (the paper's Section 3, constraint (13) on Θ̇)"
   - id: G3
     quote: "(Remark 6) -c2 < ω < c2: the body rates stay inside 45 deg/s"
     figure: "Fig. 2b"
@@ -49,8 +49,8 @@ claims:
     aggregate: max
     paper: 0.7853981633974483
     relation: less_than
-    status: known-mismatch
-    reason: "only Θ̇ is constrained by construction; the body rate ω = W⁻¹Θ̇ exceeds 45°/s from the tilted corners (research §4.6)"
+    kind: known-mismatch
+    reason: "only Θ̇ is constrained by construction; the body rate ω = W⁻¹Θ̇ exceeds 45°/s from the tilted corners (Remark 6 bounds ω only through Θ̇)"
   - id: G4
     quote: "the attitudes ... converge rapidly to zero, and the convergence time is bounded by the value of 1.7 s"
     figure: "Fig. 2a"
@@ -58,8 +58,8 @@ claims:
     aggregate: max
     paper: 1.7
     tolerance: 0.1
-    status: reproduces
-    reason: "read off a plot; 'converged' taken as within 1° on every axis (research §10: 1.63 s worst case)"
+    kind: modified
+    reason: "read off a plot; 'converged' taken as within 1° on every axis (earlier runs: 1.63 s worst case)"
   - id: G5
     quote: "Table 3, Proposed (simulation): overshoot 0 deg"
     metric: crossing
@@ -67,7 +67,7 @@ claims:
     paper: 0.0
     relation: at_most
     tolerance: 0.00017453292519943296  # 0.01°
-    status: reproduces
+    kind: modified
     reason: "largest excursion past zero against the initial sign, every member and axis"
   - id: G6
     quote: "Table 3, Proposed (simulation): steady-state error 0 deg"
@@ -75,13 +75,5 @@ claims:
     aggregate: max
     paper: 0.0
     tolerance: 0.00017453292519943296  # 0.01°
-    status: reproduces
-    reason: "largest |Θ_i| at the end of the 3 s run; a finite-time law, but the worst member only enters the 0.01° band at about 2.5 s (the research notes' 2.54 s; over the last 0.5 s its largest error is 0.015°)"
-  - id: G7
-    quote: "Table 3, Proposed (simulation): convergence time 1.7 s"
-    metric: settle_1deg
-    aggregate: median
-    paper: 1.7
-    relation: at_most
-    status: reproduces
-    reason: "the typical member converges well inside the bound (research median 1.23 s within 1°)"
+    kind: modified
+    reason: "largest |Θ_i| at the end of the 3 s run; a finite-time law, but the worst member only enters the 0.01° band at about 2.5 s (earlier runs: 2.54 s; over the last 0.5 s its largest error is 0.015°)"

@@ -5,10 +5,12 @@ description: >
   simulation: from hover, the step to (25°, 25°, 30°) roll/pitch/yaw with the controller at
   400 Hz (zero-order hold) on a 2.5e-4 s plant step. The printed law cannot follow this step:
   the virtual rate asks for 180-470°/s against the 45°/s bound and the filter overflows
-  within milliseconds (research §9 A9). The "modified" variant, ours, caps the virtual rate
-  at 0.95·c2 and floors χ3 at χ1 (the printed χ3 chatters into a ±2° limit cycle at 400 Hz,
-  research §10 item 3); the other variants keep one or both printed pieces. The paper's
-  numbers are from real flight and serve as loose plausibility bands.
+  within milliseconds. The "modified" variant, ours, caps the virtual rate
+  at 0.95·c2 and floors χ3 at χ1 (the printed χ3 chatters into a limit cycle at 400 Hz); the
+  other variants keep one or both printed pieces, so every claim on the "modified" variant is
+  of kind `modified`. The paper's numbers are from real flight and serve as loose
+  plausibility bands; its 0.8° steady band reflects flight noise and wind this simulation
+  does not have, so it is not claimed here (the noise-free error is about 1e-6 rad).
 reference:
   euler321_deg: [30, 25, 25]            # [yaw, pitch, roll] = x_d1 of Table 2
 integrator: {method: rk4, step: 2.5e-4, duration: 3.0, control_period: 0.0025, record_every: 10}
@@ -49,39 +51,32 @@ claims:
     paper: 1.2
     relation: within_factor
     tolerance: 1.5
-    status: reproduces
+    kind: modified
     reason: "modified scheme (ours: rate cap, χ3 floor); 'reached' taken as within the paper's 0.8° error band; real flight, so a factor-1.5 band"
-  - id: F2
-    quote: "the attitude tracking errors ... remain within the amplitude of 0.8 degree"
-    figure: "Fig. 5b"
-    metric: modified.steady_error
-    paper: 0.013962634015954637         # 0.8°
-    relation: at_most
-    status: reproduces
-    reason: "modified scheme, last 0.5 s"
   - id: F3
     quote: "The attitude tracking errors converge to the origin without any overshoot"
     figure: "Fig. 5b"
     metric: modified.crossing
     paper: 0.0
     relation: at_most
-    tolerance: 0.0017453292519943296    # 0.1°
-    status: reproduces
-    reason: "modified scheme; excursion past the set point within 0.1° (the research runs found 0.09° on yaw)"
+    tolerance: 0.00017453292519943296   # 0.01°
+    kind: known-mismatch
+    reason: "'without any overshoot' read as no excursion past the set point beyond 0.01° (numerical zero): the modified scheme passes yaw's set point by about 0.09°"
   - id: F4
     quote: "During the transient time and settling time, all attitude values remain within their given limits"
     figure: "Fig. 5a"
     metric: modified.max_attitude
     paper: 0.6283185307179586
     relation: less_than
-    status: reproduces
+    kind: modified
+    reason: "modified scheme (ours: rate cap, χ3 floor); the attitude limit c1 = 36°"
   - id: F5
     quote: "the angular rates strictly follow the given constraints"
     figure: "Fig. 5c"
     metric: modified.max_euler_rate
     paper: 0.7853981633974483
     relation: less_than
-    status: reproduces
+    kind: modified
     reason: "on Θ̇, which the design constrains"
   - id: F6
     quote: "the filter errors exhibit small initial transients but quickly converge to zero within approximately 1.2 s"
@@ -90,7 +85,7 @@ claims:
     paper: 1.2
     relation: at_most
     tolerance: 0.2
-    status: reproduces
+    kind: modified
     reason: "'within approximately 1.2 s' read as a bound: |e_f| < 0.01 on every axis thereafter"
   - id: F7
     quote: "Table 3, Proposed (experiment): convergence time 1.2 s, steady-state error 0.8 deg (the printed law)"
@@ -98,8 +93,8 @@ claims:
     paper: 1.2
     relation: within_factor
     tolerance: 1.5
-    status: known-mismatch
-    reason: "the printed law (no rate cap) overflows within milliseconds on this step (research §9 A9): the paper must have used something it does not describe"
+    kind: known-mismatch
+    reason: "the printed law (no rate cap) overflows within milliseconds on this step (see the description): the paper must have used something it does not describe"
   - id: F8
     quote: "The attitude tracking errors converge to the origin without any overshoot (printed χ3 rule at 400 Hz)"
     figure: "Fig. 5b"
@@ -107,12 +102,12 @@ claims:
     paper: 0.0
     relation: at_most
     tolerance: 0.0017453292519943296    # 0.1°
-    status: known-mismatch
-    reason: "the printed χ3 term is a relay near zero; at 400 Hz the loop rings about the set point (0.5-1° past it, depending on the integration step; research §10 item 3: ±2° with the filter updated at 400 Hz)"
+    kind: known-mismatch
+    reason: "the printed χ3 term is a relay near zero; at 400 Hz the loop rings about the set point (0.5-1° past it, depending on the integration step; about ±2° with the filter updated at 400 Hz)"
   - id: F9
     quote: "After the transients, all the torques stabilize with small amplitudes"
     figure: "Fig. 5d"
     metric: printed_chi3.steady_torque_rms - modified.steady_torque_rms
     relation: less_than
-    status: known-mismatch
-    reason: "the printed χ3 term acts as a relay of amplitude 1/τ; its torque chatter is far above the regularised law's (research §3.3)"
+    kind: known-mismatch
+    reason: "the printed χ3 term acts as a relay of amplitude 1/τ; its torque chatter is far above the regularised law's (the paper's filter (22))"

@@ -33,19 +33,19 @@ claims:
     metric: filtered.steady_estimate_error
     paper: 0.0
     tolerance: 0.01
-    status: reproduces
+    kind: modified
     reason: "|d - d̂| on every axis over the last second, rad/s²; d is the lumped disturbance of eq. (40) computed from the true state"
   - id: O2
     quote: "(Theorem 1) the estimation errors converge to zero in a finite time T_Ob"
     metric: exact.estimate_settle_1e7
-    paper: 4.0
+    bound: 2.0
     relation: less_than
-    status: reproduces
-    reason: "the bound T_Ob needs k_T, which the paper does not give; checked as |d - d̂| < 1e-7 on every axis before the end of the 4 s run (the research notes measured 1.2 s to |η_e| < 1e-6)"
+    kind: modified
+    reason: "the bound T_Ob needs k_T, which the paper does not give; our bound: |d - d̂| < 1e-7 on every axis within 2 s, half the run (earlier runs: 1.2 s to |η_e| < 1e-6); on the ideal exact-derivative loop, ours"
   - id: O3
     quote: "(Remark 3) the convergence of the closed loop follows that of the observer, T_s = T_Ob + T_C"
     metric: filtered.settle_1deg
     paper: 1.7
     relation: at_most
-    status: reproduces
+    kind: modified
     reason: "with the observer starting off, the 10° regulation still settles within the Fig. 2 bound"
