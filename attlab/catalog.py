@@ -62,3 +62,8 @@ def resolve(ref: str, files: bool = True) -> Path:
         if e.name == ref:
             return e.path
     raise ScenarioError(f"{ref}: no such file or bundled scenario (see `attlab list`)")
+
+
+def papers() -> list[str]:
+    """The bundled paper folders: the top-level folders with at least one scenario with claims."""
+    return sorted({e.id.split("/")[0] for e in entries() if "/" in e.id and read_document(e.path).get("claims")})

@@ -80,6 +80,10 @@ def _cmd_run(args) -> int:
         doc = apply_overrides(doc, overrides, str(path))
         if args.members < 1:
             raise ScenarioError(f"--members: expected a whole number >= 1, got {args.members}")
+        if args.seed is not None and not 0 <= args.seed < 2**63:
+            raise ScenarioError(f"--seed: expected a whole number from 0 to 2**63 - 1, got {args.seed}")
+        if args.out:
+            _check_out_dir(Path(args.out))
         name = validate(doc, str(path)).name
     except ScenarioError as e:
         print(f"error: {e}", file=sys.stderr)
@@ -94,12 +98,31 @@ def _cmd_run(args) -> int:
     prog.close()
     summary = result.summary()
     if args.out:
-        summary["files"] = write_all(result, Path(args.out))
+        try:
+            summary["files"] = write_all(result, Path(args.out))
+        except OSError as e:
+            print(f"error: --out {args.out}: cannot write the results there: {e.strerror or e}", file=sys.stderr)
+            return 2
     if args.json:
         print(json.dumps(summary))
     else:
         _print_summary(summary)
     return 0 if result.status == "done" else 3
+
+
+def _check_out_dir(out: Path) -> None:
+    """Fail before the run, not after it, when ``--out`` cannot hold the results."""
+    import os
+
+    from sim_core.scenario import ScenarioError
+
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / f".write-test-{os.getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as e:
+        raise ScenarioError(f"--out {out}: cannot write the results there: {e.strerror or e}") from None
 
 
 def _print_summary(s: dict) -> None:
@@ -198,19 +221,47 @@ def _cmd_serve(args) -> int:
     kernel_cache.ensure()  # load or build the kernels here, before any worker process starts
     cfg = dict(data_dir=Path(args.data), dask_address=args.dask, max_attempts=args.max_attempts,
                cors_origins=args.cors_origin or [])
+    try:
+        limits = _parse_limits(args.limit or [])
+    except ValueError as e:
+        print(f"error: --limit: {e}", file=sys.stderr)
+        return 2
+    if limits:
+        from server.config import Limits
+
+        cfg["limits"] = Limits(**limits)
     if args.workers:
         cfg["workers"] = args.workers
     if args.chunk_members:
         cfg["chunk_members"] = args.chunk_members
     try:
-        app = create_lab_app(ServerConfig(**cfg), host=args.host, max_sessions=args.max_sessions,
+        app = create_lab_app(ServerConfig(**cfg), max_sessions=args.max_sessions,
                              idle_timeout=args.idle_timeout, max_per_client=args.max_sessions_per_client)
     except OSError as e:
         print(f"error: data directory {args.data}: {e.strerror or e}", file=sys.stderr)
         return 2
     print(f"Attitude Lab on http://{args.host}:{args.port}/  (API docs at /docs, data in {args.data})", flush=True)
-    uvicorn.run(app, host=args.host, port=args.port, log_level=args.log_level)
+    # X-Forwarded-For is believed only from a proxy the operator names: otherwise any client
+    # could claim another address (and pass the per-client session cap)
+    proxies = ",".join(args.forwarded_allow_ips or [])
+    uvicorn.run(app, host=args.host, port=args.port, log_level=args.log_level,
+                proxy_headers=bool(proxies), forwarded_allow_ips=proxies or None)
     return 0
+
+
+def _parse_limits(items: list[str]) -> dict:
+    from server.config import Limits
+
+    out = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep or name not in Limits.model_fields:
+            raise ValueError(f"{item!r}: expected NAME=NUMBER with NAME one of {sorted(Limits.model_fields)}")
+        try:
+            out[name] = float(value)
+        except ValueError:
+            raise ValueError(f"{item!r}: {value!r} is not a number") from None
+    return out
 
 
 def _cmd_submit(args) -> int:
@@ -286,6 +337,10 @@ def build_parser() -> argparse.ArgumentParser:
     sv.add_argument("--max-sessions-per-client", type=int, default=5, help="live sessions one client address may hold")
     sv.add_argument("--idle-timeout", type=float, default=120.0, help="seconds before an unwatched live session is closed")
     sv.add_argument("--log-level", default="warning")
+    sv.add_argument("--forwarded-allow-ips", action="append", metavar="ADDRESS",
+                    help="trust X-Forwarded-For from this reverse proxy (default: from nobody)")
+    sv.add_argument("--limit", action="append", metavar="NAME=VALUE",
+                    help="change one of the request limits (server/config.py), e.g. max_response_bytes=1e8")
     _add_cache_dir(sv)
     sv.set_defaults(func=_cmd_serve)
     sb = sub.add_parser("submit", help="submit a scenario to a lab server and download its results")

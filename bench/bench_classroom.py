@@ -33,7 +33,7 @@ SCENARIO = "hu2017/case_c"
 
 
 def open_session(srv) -> tuple[str, str]:
-    r = httpx.get(f"{srv.url}/live/new", params={"scenario": SCENARIO}, timeout=120)
+    r = httpx.post(f"{srv.url}/live/new", data={"scenario": SCENARIO}, timeout=120)
     if r.status_code != 303:
         raise RuntimeError(f"opening a session: {r.status_code} {r.text}")
     sid, token = r.headers["location"].split("/live/")[1].split("?token=")

@@ -22,6 +22,7 @@ import httpx
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from tests import helpers  # noqa: E402
 from tests.helpers import LabServer  # noqa: E402
 
 
@@ -59,15 +60,14 @@ def descendants(pid: int) -> set[int]:
 
 
 def open_session(srv):
-    r = httpx.get(f"{srv.url}/live/new", params={"scenario": "demos/spacecraft_slew"}, timeout=60)
-    return r.headers["location"].split("/live/")[1].split("?token=")
+    return helpers.open_session(srv.url, "demos/spacecraft_slew")
 
 
 async def soak(srv, sid, token, minutes: float):
     url = f"ws://127.0.0.1:{srv.port}/ws/live/{sid}?token={token}"
     import websockets
 
-    pid = httpx.get(f"{srv.url}/api/live/{sid}").json()["pid"]
+    pid = helpers.session_pid(srv)
     samples = []
     async with websockets.connect(url, max_size=None) as ws:
         await ws.send(json.dumps({"cmd": "speed", "value": 10}))

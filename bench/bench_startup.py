@@ -37,7 +37,7 @@ async def first_frame(srv) -> float:
     import websockets
 
     t0 = time.perf_counter()
-    r = httpx.get(f"{srv.url}/live/new", params={"scenario": SCENARIO}, timeout=120)
+    r = httpx.post(f"{srv.url}/live/new", data={"scenario": SCENARIO}, timeout=120)
     sid, token = r.headers["location"].split("/live/")[1].split("?token=")
     async with websockets.connect(f"ws://127.0.0.1:{srv.port}/ws/live/{sid}?token={token}") as ws:
         while json.loads(await ws.recv()).get("type") != "frame":
@@ -58,6 +58,7 @@ def browser_load(srv) -> tuple[float, float]:
         page = b.new_page(viewport={"width": 1400, "height": 850})
         t0 = time.perf_counter()
         page.goto(f"{srv.url}/live/new?scenario={SCENARIO}")
+        page.locator("#start").click()
         frame = page.frame_locator("#viewer")
         frame.locator("canvas").first.wait_for(timeout=120_000)
         canvas = time.perf_counter() - t0

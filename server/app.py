@@ -3,17 +3,21 @@
 
 from __future__ import annotations
 
+import logging
 from contextlib import asynccontextmanager
 
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 
+from server.body_guard import BodyGuard
 from server.config import ServerConfig
 from server.job_manager import JobManager
 from server.job_request import RequestError
 from server.routers import jobs, scenarios, share
-from server.storage import Storage
+from server.storage import CorruptResult, Storage
+
+log = logging.getLogger("attlab.server")
 
 
 def create_app(config: ServerConfig | None = None, on_startup=(), on_shutdown=()) -> FastAPI:
@@ -47,13 +51,7 @@ def create_app(config: ServerConfig | None = None, on_startup=(), on_shutdown=()
         app.add_middleware(CORSMiddleware, allow_origins=config.cors_origins, allow_methods=["GET", "POST", "DELETE"],
                            allow_headers=["content-type"])
 
-    @app.middleware("http")
-    async def limit_body(request: Request, call_next):
-        length = request.headers.get("content-length")
-        limit = config.limits.max_body_bytes
-        if length is not None and length.isdigit() and int(length) > limit:
-            return JSONResponse({"detail": f"request body is {length} bytes; at most {limit}"}, status_code=413)
-        return await call_next(request)
+    app.add_middleware(BodyGuard, limit=config.limits.max_body_bytes)
 
     @app.exception_handler(RequestValidationError)
     async def validation_error(request: Request, exc: RequestValidationError):
@@ -64,6 +62,11 @@ def create_app(config: ServerConfig | None = None, on_startup=(), on_shutdown=()
     @app.exception_handler(RequestError)
     async def request_error(request: Request, exc: RequestError):
         return JSONResponse({"detail": exc.errors}, status_code=exc.status)
+
+    @app.exception_handler(CorruptResult)
+    async def corrupt_result(request: Request, exc: CorruptResult):
+        log.error("%s", exc)
+        return JSONResponse({"detail": str(exc)}, status_code=500)
 
     app.include_router(scenarios.router)
     app.include_router(jobs.router)

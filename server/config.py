@@ -17,6 +17,8 @@ class Limits(BaseModel):
     max_sweep_points: int = 1_000
     max_body_bytes: int = 2_000_000
     max_queued_jobs: int = 1_000
+    max_record_bytes: float = Field(default=4e9, description="recorded signals per job (members × samples × signals)")
+    max_response_bytes: float = Field(default=256e6, description="bytes of one result response")
 
 
 class ServerConfig(BaseModel):

@@ -82,7 +82,10 @@ class JobManager:
 
     def submit(self, job: ResolvedJob, request: dict) -> str:
         job_id = uuid.uuid4().hex[:16]
-        per_chunk = max(1, min(self.config.chunk_members, math.ceil(job.members / self.config.workers)))
+        from sim_core.batch import MAX_RECORD_BYTES
+
+        per_chunk = max(1, min(self.config.chunk_members, math.ceil(job.members / self.config.workers),
+                               MAX_RECORD_BYTES // job.record_bytes_per_member))
         chunks = []
         for p in range(len(job.points)):
             for off in range(0, job.members, per_chunk):
@@ -151,7 +154,8 @@ class JobManager:
             try:
                 spec = self._spec(c["job_id"])
             except (OSError, ValueError) as e:  # its folder is gone, unreadable or full: fail it, clearly
-                self._fail(c["job_id"], f"cannot read the job's files in {self.storage.job_dir(c['job_id'])}: {e}")
+                print(f"job {c['job_id']}: cannot read its files in {self.storage.job_dir(c['job_id'])}: {e}", flush=True)
+                self._fail(c["job_id"], "the job's files on the server cannot be read; see the server's log")
                 continue
             chunk_spec = {"doc": spec["doc"], "point": spec["points"][c["point"]], "members": c["members"],
                           "member_offset": c["member_offset"], "seed": spec["seed"],
@@ -237,7 +241,8 @@ class JobManager:
                 try:
                     self._merge(r.job_id)
                 except OSError as e:  # a full or unwritable data directory fails the job, clearly
-                    self._fail(r.job_id, f"cannot store the result in {self.storage.job_dir(r.job_id)}: {e.strerror or e}")
+                    print(f"job {r.job_id}: cannot store the result in {self.storage.job_dir(r.job_id)}: {e}", flush=True)
+                    self._fail(r.job_id, f"the server cannot store the result: {e.strerror or e}")
         elif kind == "error":  # the scenario itself fails: deterministic, no retry
             self.storage.set_chunk(r.job_id, r.idx, status="failed", error=msg, pid=None)
             self._fail(r.job_id, msg)
@@ -261,31 +266,63 @@ class JobManager:
     # ------------------------------------------------------------------ merge
 
     def _merge(self, job_id: str) -> None:
+        """Concatenate the chunks' arrays along the member axis into ``result.npz``, one array
+        and one chunk at a time (:func:`stream_concatenate`): memory is bounded by the largest
+        array of one chunk, not by the job."""
         chunks = self.storage.chunks(job_id)
         spec = self._spec(job_id)
-        parts, metas = [], []
-        for c in chunks:
-            with np.load(self._chunk_path(job_id, c["idx"])) as z:
-                parts.append({k: z[k] for k in z.files})
-            metas.append(json.loads(bytes(parts[-1].pop("meta")).decode()))
-        t = parts[0].pop("t")
-        for p in parts[1:]:
-            p.pop("t")
-        merged = {k: np.concatenate([p[k] for p in parts], axis=0) for k in parts[0]}
+        paths = [self._chunk_path(job_id, c["idx"]) for c in chunks]
+        metas, metrics = [], {}
+        for p in paths:
+            with np.load(p) as z:
+                metas.append(json.loads(bytes(z["meta"]).decode()))
+                if not metrics:
+                    t = z["t"]
+                    keys = [k for k in z.files if k not in ("meta", "t")]
+                for k in keys:
+                    if k.startswith("metric__"):
+                        metrics.setdefault(k[len("metric__"):], []).append(z[k])
+        metrics = {k: np.concatenate(v) for k, v in metrics.items()}
         members = [m for meta in metas for m in meta["members"]]
-        point_of = [c["point"] for c in chunks for _ in range(c["members"])]
+        point_of = np.asarray([c["point"] for c in chunks for _ in range(c["members"])])
         d = self.storage.job_dir(job_id)
         tmp = d / "result.tmp.npz"
-        np.savez(tmp, t=t, point=np.asarray(point_of), **merged)
+        stream_concatenate(tmp, paths, keys, {"t": t, "point": point_of})
         os.replace(tmp, d / "result.npz")
-        metrics = {k[len("metric__"):]: v for k, v in merged.items() if k.startswith("metric__")}
-        summary = build_summary(job_id, metas[0]["scenario"], t, merged, metrics, members, point_of, spec)
+        signals = sorted(k[len("signal__"):] for k in keys if k.startswith("signal__"))
+        summary = build_summary(job_id, metas[0]["scenario"], t, signals, metrics, members, point_of, spec)
         (d / "summary.tmp.json").write_text(json.dumps(summary))
         os.replace(d / "summary.tmp.json", d / "summary.json")
-        for c in chunks:
-            self._chunk_path(job_id, c["idx"]).unlink(missing_ok=True)
+        for p in paths:
+            p.unlink(missing_ok=True)
         status = "diverged" if any(m["status"] == "diverged" for m in members) else "done"
         self.storage.set_job(job_id, status=status, finished=time.time(), result_sha256=sha256_file(d / "result.npz"))
+
+
+def stream_concatenate(out: Path, parts: list[Path], keys: list[str], extra: dict[str, np.ndarray]) -> None:
+    """Write ``out`` as an NPZ whose array ``k`` is the concatenation over ``parts`` (NPZ files)
+    of their arrays ``k`` along axis 0, plus the ``extra`` arrays, reading one array of one part
+    at a time (numpy's ``.npy`` format: a header with the full shape, then the C-order data)."""
+    import zipfile
+
+    with zipfile.ZipFile(out, "w", compression=zipfile.ZIP_STORED, allowZip64=True) as zf:
+        for name, arr in extra.items():
+            with zf.open(f"{name}.npy", "w", force_zip64=True) as fh:
+                np.lib.format.write_array(fh, np.asarray(arr), allow_pickle=False)
+        for k in keys:
+            shapes, dtype = [], None
+            for p in parts:
+                with np.load(p, mmap_mode=None) as z:
+                    a = z[k]
+                    shapes.append(a.shape)
+                    dtype = a.dtype if dtype is None else np.result_type(dtype, a.dtype)
+            shape = (sum(s[0] for s in shapes),) + tuple(shapes[0][1:])
+            with zf.open(f"{k}.npy", "w", force_zip64=True) as fh:
+                np.lib.format.write_array_header_2_0(fh, {"descr": np.lib.format.dtype_to_descr(np.dtype(dtype)),
+                                                          "fortran_order": False, "shape": shape})
+                for p in parts:
+                    with np.load(p) as z:
+                        fh.write(memoryview(np.ascontiguousarray(z[k], dtype=dtype)).cast("B"))
 
 
 def _stats(v: np.ndarray) -> dict:
@@ -302,7 +339,7 @@ def _clean(v):
     return [None if not np.isfinite(x) else float(x) for x in np.asarray(v, dtype=float)]
 
 
-def build_summary(job_id, scenario, t, merged, metrics, members, point_of, spec) -> dict:
+def build_summary(job_id, scenario, t, signals, metrics, members, point_of, spec) -> dict:
     points = spec["points"]
     per_point = []
     for p, values in enumerate(points):
@@ -316,7 +353,7 @@ def build_summary(job_id, scenario, t, merged, metrics, members, point_of, spec)
         "members_per_point": spec["members"],
         "seed": spec["seed"],
         "t_final": float(t[-1]) if len(t) else 0.0,
-        "signals": sorted(k[len("signal__"):] for k in merged if k.startswith("signal__")),
+        "signals": signals,
         "metrics": {k: _clean(v) for k, v in metrics.items()},
         "statistics": {k: _stats(np.asarray(v, dtype=float)) for k, v in metrics.items()},
         "sweep": per_point if len(points) > 1 or points != [{}] else [],

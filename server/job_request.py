@@ -38,6 +38,27 @@ class ResolvedJob:
     scenario: Scenario
     members: int
     seed: int
+    record_bytes_per_member: int = 1  # the estimate the job is chunked by
+
+
+def _probe(doc: dict, seed: int | None, disperse: bool = False):
+    from sim_core.simulation import Simulation
+
+    return Simulation.from_document(doc, members=1, seed=seed, source="request", disperse=disperse)
+
+
+def validate_events(doc: dict, seed: int | None, prefix: str = "scenario.events", sim=None) -> None:
+    """Every event of the timeline names a switch of this scenario and a value it takes:
+    applied in order to a one-member build of it; the first that fails is a 422 naming it."""
+    events = doc.get("events") or []
+    if not events:
+        return
+    sim = sim or _probe(doc, seed)
+    for idx, ev in sorted(enumerate(events), key=lambda ie: ie[1].get("t", 0.0)):
+        try:
+            sim.set_switch(str(ev["path"]), ev.get("value"))
+        except ValueError as err:
+            raise RequestError(422, [{"path": f"{prefix}.{idx}", "message": str(err)}]) from None
 
 
 def resolve_document(scenario: str | dict, variant: str | None, overrides: dict[str, Any]) -> dict:
@@ -91,4 +112,36 @@ def resolve(req, limits: Limits) -> ResolvedJob:
     if total > limits.max_member_steps:
         raise RequestError(422, [{"path": "members", "message": f"{total:.3g} member-steps in this job; at most {limits.max_member_steps:.3g}"}])
     seed = sc.seed if req.seed is None else req.seed
-    return ResolvedJob(doc=doc, points=points, scenario=sc, members=req.members, seed=seed)
+    try:
+        probe = _probe(doc, seed, disperse=req.members > 1)
+        per_member, samples = _record_estimate(probe, req, doc, points)
+    except (ValueError, TypeError, KeyError, IndexError, ScenarioError) as e:  # valid fields, but no simulation
+        raise RequestError(422, [{"path": "scenario", "message": f"cannot be built: {e}"}]) from None
+    validate_events(doc, seed)
+    total = per_member * req.members * len(points)
+    if total > limits.max_record_bytes:
+        which = "record" if req.record else "scenario.integrator.record_every"
+        raise RequestError(422, [{"path": which, "message":
+                                  f"the recording would take {total / 1e9:.3g} GB ({req.members * len(points)} members × "
+                                  f"{samples} samples × {per_member // max(samples, 1)} bytes); at most "
+                                  f"{limits.max_record_bytes / 1e9:.3g} GB: record fewer signals (record) or every "
+                                  "n-th step (integrator.record_every)"}])
+    return ResolvedJob(doc=doc, points=points, scenario=sc, members=req.members, seed=seed,
+                       record_bytes_per_member=per_member)
+
+
+def _record_estimate(probe, req, doc: dict, points: list[dict]) -> tuple[int, int]:
+    """Recorded bytes per member (the largest over the sweep points) and samples per member."""
+    from server.worker import default_record
+    from sim_core.batch import record_bytes_per_member
+
+    names = req.record or probe.scenario.record or default_record(probe)
+    per_member = record_bytes_per_member(probe, names)
+    samples = probe.n_steps // probe.record_every + 2
+    for point in points:
+        if point and any(k.startswith("integrator.") for k in point):  # only these change the sample count
+            p = _probe(apply_overrides(doc, point), None)
+            n = p.n_steps // p.record_every + 2
+            if n > samples:
+                per_member, samples = record_bytes_per_member(p, names), n
+    return per_member, samples

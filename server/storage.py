@@ -61,9 +61,14 @@ def sha256_file(path: Path) -> str:
     return h.hexdigest()
 
 
+class CorruptResult(Exception):
+    """A stored result whose bytes no longer match the SHA-256 recorded when it was written."""
+
+
 class Storage:
     def __init__(self, db_path: Path, jobs_dir: Path):
         self.jobs_dir = jobs_dir
+        self._verified: dict[str, tuple[int, int, str]] = {}  # job -> (mtime_ns, size, sha) last checked
         db_path.parent.mkdir(parents=True, exist_ok=True)
         jobs_dir.mkdir(parents=True, exist_ok=True)
         probe = jobs_dir / ".write-test"
@@ -95,6 +100,27 @@ class Storage:
 
     def job_dir(self, job_id: str) -> Path:
         return self.jobs_dir / job_id
+
+    def open_result(self, job_id: str, expected_sha256: str | None):
+        """The job's ``result.npz`` (numpy's lazy NPZ reader), after checking its SHA-256
+        against the one recorded when it was written; the check is redone whenever the file's
+        modification time or size changes. A mismatch raises :class:`CorruptResult`."""
+        import numpy as np
+
+        path = self.job_dir(job_id) / "result.npz"
+        try:
+            st = path.stat()
+        except FileNotFoundError:
+            raise CorruptResult(f"the result file of job {job_id} is missing") from None
+        seen = self._verified.get(job_id)
+        if seen is None or seen[:2] != (st.st_mtime_ns, st.st_size) or seen[2] != expected_sha256:
+            actual = sha256_file(path)
+            if actual != expected_sha256:
+                raise CorruptResult(f"the result file of job {job_id} fails its SHA-256 check (recorded "
+                                    f"{(expected_sha256 or 'none')[:12]}…, found {actual[:12]}…): it is corrupt or was "
+                                    "replaced, so it is not served")
+            self._verified[job_id] = (st.st_mtime_ns, st.st_size, actual)
+        return np.load(path)
 
     # -------------------------------------------------------------- jobs
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import io
 import json
+import sys
 import traceback
 from typing import Any, Callable
 
@@ -68,6 +69,8 @@ def process_entry(spec: dict[str, Any], out_path: str, conn) -> None:
     except ScenarioError as e:
         conn.send(("error", str(e)))
     except Exception as e:  # a bad scenario must fail its job, not the worker pool
-        conn.send(("error", f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=3)}"))
+        # the client gets one sentence; the traceback (with the server's paths) goes to the log
+        traceback.print_exc(file=sys.stderr)
+        conn.send(("error", f"the run failed: {type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}".rstrip(": ")))
     finally:
         conn.close()

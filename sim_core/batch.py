@@ -17,32 +17,55 @@ from typing import Callable
 import numpy as np
 
 from sim_core.result import Result
+from sim_core.scenario import ScenarioError
 from sim_core.simulation import Simulation
 
 CHUNK_MEMBERS = 10_000
-MAX_RECORD_BYTES = 2 * 1024**3
+MAX_RECORD_BYTES = 2 * 1024**3  # the recording of one chunk
+MAX_RESULT_BYTES = 4 * 1024**3  # the recording of a whole run (attlab run keeps it in memory)
+
+
+def record_bytes_per_member(sim: Simulation, names: list[str] | None = None) -> int:
+    """Bytes the recording of one member of a run like ``sim`` takes: float64 samples of the
+    recorded signals (``names``; default the scenario's ``record``, else every signal, as
+    :meth:`Simulation.run` records), every ``record_every``-th step."""
+    names = names if names is not None else sim.scenario.record
+    sig = sim.signals_now()
+    keep = set(n for n in (names if names is not None else sig) if n in sig)
+    keep |= {m.signal for m in sim.scenario.metrics if m.signal in sig}
+    per_sample = sum(int(np.prod(sig[n].shape[1:], dtype=int)) for n in keep) * 8
+    samples = sim.n_steps // sim.record_every + 2
+    return max(1, per_sample * samples)
+
+
+def check_record_size(per_member: int, members: int, samples: int, limit: int = MAX_RESULT_BYTES) -> None:
+    """Refuse, before anything runs, a recording larger than ``limit`` bytes."""
+    total = per_member * members
+    if total > limit:
+        raise ScenarioError(
+            f"record: the recording would take {total / 1e9:.3g} GB ({members} members × {samples} samples × "
+            f"{per_member // max(samples, 1)} bytes); at most {limit / 1e9:.3g} GB: record fewer signals (record) "
+            "or every n-th step (integrator.record_every)")
 
 
 def chunk_size(sim: Simulation, members: int, chunk_members: int | None = None,
-               max_record_bytes: int = MAX_RECORD_BYTES) -> int:
+               max_record_bytes: int = MAX_RECORD_BYTES, per_member: int | None = None) -> int:
     """Members per chunk for a run of ``members`` like ``sim`` (one member is enough)."""
     size = chunk_members or CHUNK_MEMBERS
-    names = sim.scenario.record
-    sig = sim.signals_now()
-    keep = [n for n in (names if names is not None else sig) if n in sig]
-    per_sample = sum(int(np.prod(sig[n].shape[1:], dtype=int)) for n in keep) * 8
-    samples = sim.n_steps // sim.record_every + 2
-    per_member = max(1, per_sample * samples)
+    per_member = per_member or record_bytes_per_member(sim)
     return int(max(1, min(size, members, max_record_bytes // per_member)))
 
 
 def run_batch(doc: dict, members: int, seed: int | None = None, source: str = "scenario",
               chunk_members: int | None = None, progress: Callable[[float], None] | None = None) -> Result:
-    """Members ``0 .. members-1`` of ``doc``, chunked; the same result as one batch."""
+    """Members ``0 .. members-1`` of ``doc``, chunked; the same result as one batch. A
+    recording past :data:`MAX_RESULT_BYTES` is refused (:class:`ScenarioError`) first."""
+    probe = Simulation.from_document(doc, members=1, seed=seed, source=source, disperse=members > 1)
+    per_member = record_bytes_per_member(probe)
+    check_record_size(per_member, members, probe.n_steps // probe.record_every + 2)
     if members == 1:
         return Simulation.from_document(doc, members=1, seed=seed, source=source).run(progress=progress)
-    probe = Simulation.from_document(doc, members=1, seed=seed, source=source, disperse=members > 1)
-    size = chunk_size(probe, members, chunk_members)
+    size = chunk_size(probe, members, chunk_members, per_member=per_member)
     if size >= members:
         return Simulation.from_document(doc, members=members, seed=seed, source=source).run(progress=progress)
     t0 = time.perf_counter()

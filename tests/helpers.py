@@ -71,3 +71,51 @@ def verify_rows(*refs: str) -> list[dict]:
     out = subprocess.run([sys.executable, "-m", "attlab.cli", "verify", *refs, "--json"], capture_output=True, text=True)
     assert out.returncode in (0, 1), out.stderr
     return json.loads(out.stdout)
+
+
+def open_session(url: str, scenario: str = "demos/quadrotor_step", **fields) -> tuple[str, str]:
+    """Open a live session as the gallery's button does (a POST) and return (id, token)."""
+    r = httpx.post(f"{url}/live/new", data={"scenario": scenario, **fields}, timeout=60)
+    assert r.status_code == 303, r.text
+    sid, token = r.headers["location"].split("/live/")[1].split("?token=")
+    return sid, token
+
+
+def process_group_sockets(pgid: int) -> dict[int, set[int]]:
+    """Every process of process group ``pgid`` (a server started with start_new_session) and
+    the TCP ports it listens on, read from /proc (Linux)."""
+    inode_pid: dict[str, int] = {}
+    pids: dict[int, set[int]] = {}
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            stat = Path(f"/proc/{entry}/stat").read_text()
+            if int(stat.rsplit(")", 1)[1].split()[2]) != pgid:
+                continue
+            pids[int(entry)] = set()
+            for fd in os.listdir(f"/proc/{entry}/fd"):
+                link = os.readlink(f"/proc/{entry}/fd/{fd}")
+                if link.startswith("socket:["):
+                    inode_pid[link[8:-1]] = int(entry)
+        except (OSError, ValueError, IndexError):
+            continue
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        try:
+            lines = Path(table).read_text().splitlines()[1:]
+        except OSError:
+            continue
+        for line in lines:
+            f = line.split()
+            if f[3] == "0A" and f[9] in inode_pid:  # LISTEN
+                pids[inode_pid[f[9]]].add(int(f[1].rsplit(":", 1)[1], 16))
+    return pids
+
+
+def session_pid(srv: "LabServer", exclude: set[int] = frozenset()) -> int:
+    """The pid of a live session's process: the server's process that listens on two ports
+    (its Viser views) other than the server's own."""
+    found = [pid for pid, ports in process_group_sockets(srv.proc.pid).items()
+             if len(ports - {srv.port}) >= 2 and pid not in exclude]
+    assert found, "no live-session process found"
+    return max(found)

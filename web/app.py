@@ -6,16 +6,16 @@ from fastapi import FastAPI
 
 from server.app import create_app
 from server.config import ServerConfig
-from web import routes
+from web import routes, viser_proxy
 from web.session_manager import SessionManager
 
 
-def create_lab_app(config: ServerConfig | None = None, host: str = "127.0.0.1", max_sessions: int = 40,
+def create_lab_app(config: ServerConfig | None = None, max_sessions: int = 40,
                    idle_timeout: float = 120.0, max_per_client: int = 5) -> FastAPI:
     holder: dict = {}
 
     def start(app: FastAPI) -> None:
-        holder["live"] = app.state.live = SessionManager(host=host, max_sessions=max_sessions, idle_timeout=idle_timeout,
+        holder["live"] = app.state.live = SessionManager(max_sessions=max_sessions, idle_timeout=idle_timeout,
                                                        max_per_client=max_per_client)
 
     def stop(app: FastAPI) -> None:
@@ -23,5 +23,6 @@ def create_lab_app(config: ServerConfig | None = None, host: str = "127.0.0.1", 
             holder["live"].shutdown()
 
     app = create_app(config, on_startup=[start], on_shutdown=[stop])
+    app.include_router(viser_proxy.router)
     app.include_router(routes.router)
     return app

@@ -1,6 +1,8 @@
 """A live session: one Simulation stepping in its own process, paced to wall clock, shown
 by two Viser servers (the controlling view with the panel, and a view-only presenter view),
 driven by commands from the panel or from the session manager's pipe (the WebSocket API).
+Both Viser servers listen on loopback behind the session key (:mod:`web.viser_gate`): the
+lab server's token-checked proxy is the only way in.
 
 Commands (JSON): ``{"cmd": "set", "path": P, "value": V}`` (any Simulation switch),
 ``play``, ``pause``, ``toggle``, ``step`` (``n``), ``reset``, ``speed`` (``value``, 0.1-100),
@@ -10,7 +12,6 @@ signals: {...member 0...}, clients}``, never with a non-finite number.
 
 from __future__ import annotations
 
-import math
 import threading
 import time
 import traceback
@@ -33,33 +34,38 @@ def _finite_list(a) -> Any:
 
 
 class LiveSession:
-    def __init__(self, doc: dict, seed: int | None, host: str, conn=None):
+    def __init__(self, doc: dict, seed: int | None, conn=None):
         from sim_core.simulation import Simulation
 
-        self.doc, self.seed, self.host, self.conn = doc, seed, host, conn
+        self.doc, self.seed, self.conn = doc, seed, conn
         self.sim = Simulation.from_document(doc, members=1, seed=seed, source="live session")
         self.lock = threading.RLock()
         self.playing = True
         self.speed = 1.0
         self.acc = 0.0
         self.status = "running"
+        self.errors: list[str] = []  # timed events that did not apply (the session goes on)
         self.stop = threading.Event()
 
     # ---------------------------------------------------------------- viser
 
-    def start_viser(self, control_port: int = 0, view_port: int = 0) -> tuple[int, int]:
+    def start_viser(self, key: str, control_port: int = 0, view_port: int = 0) -> tuple[int, int]:
+        """Start both Viser servers on loopback, each refusing any request without ``key``."""
         import viser
+
+        from web.viser_gate import install
 
         from web.control_panel import ControlPanel
         from web.plots import LivePlots
         from web.scenes import scene_for
 
+        install(key)
         S = scene_for(self.sim)
         self.servers = []
         self.scenes = []
         self.plots = []
         for role, port in (("control", control_port), ("view", view_port)):
-            srv = viser.ViserServer(host=self.host, port=port or _free_port(self.host), verbose=False,
+            srv = viser.ViserServer(host="127.0.0.1", port=port or _free_port("127.0.0.1"), verbose=False,
                                     label=f"Attitude Lab · {self.sim.scenario.name}")
             srv.gui.configure_theme(show_share_button=False, control_width="large", show_logo=False)
             srv.scene.set_up_direction("+z")
@@ -125,7 +131,12 @@ class LiveSession:
 
     def _advance(self, n: int) -> float:
         k0 = self.sim.k
-        self.sim.step(n)
+        try:
+            self.sim.step(n)
+        except ValueError as e:  # a timed event that does not apply: reported, skipped, paused
+            self.errors.append(f"t = {self.sim.t:.3f} s: {e}")
+            self.playing = False
+            return (self.sim.k - k0) * self.sim.h
         if self.sim.k >= self.sim.n_steps:
             self.status = "finished"
             self.playing = False
@@ -165,6 +176,7 @@ class LiveSession:
             "speed": self.speed,
             "diverged": None if m.status != "diverged" else {"signal": m.signal, "time": m.time},
             "events": [{"t": t, "path": p, "value": v} for t, p, v in self.sim.events],
+            "errors": list(self.errors),
             "switches": self.sim.switches(),
             "signals": {k: _finite_list(sig[k][0]) for k in FRAME_SIGNALS if k in sig},
             "clients": self.clients(),
@@ -235,11 +247,11 @@ def _free_port(host: str) -> int:
         return s.getsockname()[1]
 
 
-def session_main(doc: dict, seed: int | None, host: str, conn) -> None:
-    """Entry point of a live-session process."""
+def session_main(doc: dict, seed: int | None, key: str, conn) -> None:
+    """Entry point of a live-session process; ``key`` opens its Viser servers."""
     try:
-        session = LiveSession(doc, seed, host, conn)
-        ports = session.start_viser()
+        session = LiveSession(doc, seed, conn)
+        ports = session.start_viser(key)
         conn.send({"type": "ready", "ports": ports})
     except Exception as e:
         conn.send({"type": "error", "error": f"{type(e).__name__}: {e}", "trace": traceback.format_exc(limit=4)})
@@ -252,5 +264,3 @@ def session_main(doc: dict, seed: int | None, host: str, conn) -> None:
                 s.stop()
             except Exception:
                 pass
-        if math.isfinite(0.0):
-            pass

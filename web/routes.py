@@ -8,18 +8,22 @@ import asyncio
 import copy
 import html
 import json
+import re
 import threading
 from pathlib import Path
 from typing import Any, Optional
 
-from fastapi import APIRouter, Body, HTTPException, Query, Request, WebSocket, WebSocketDisconnect
+from fastapi import APIRouter, Body, HTTPException, Request, WebSocket, WebSocketDisconnect
 from fastapi.responses import FileResponse, HTMLResponse, RedirectResponse
 
 from attlab import catalog
-from server.job_request import RequestError, resolve_document, validate_doc
+from server.finite_json import NonFiniteNumber, loads_finite
+from server.job_request import RequestError, resolve_document, validate_doc, validate_events
+from server.origin import origin_allowed
 from server.sharing import canonical_json, share_id
 from sim_core.scenario import read_document
 from web.session_manager import LabFull
+from web.viser_proxy import cookie_name
 
 router = APIRouter()
 STYLE = ("<style>body{font-family:system-ui,sans-serif;margin:0;background:#f6f7f9}header{padding:8px 16px;background:#1d2b3a;"
@@ -51,12 +55,29 @@ def gallery() -> str:
                       if doc.get("claims") else "")
             parts.append(f"<div class='card scenario' data-id='{html.escape(e.id)}'><b>{html.escape(e.id)}</b> "
                          f"<span>{html.escape(e.description)}</span><br>"
-                         f"<a class='open' href='/live/new?scenario={html.escape(e.id)}'>open live</a>{report}</div>")
+                         f"<form method='post' action='/live/new' style='display:inline'>"
+                         f"<input type='hidden' name='scenario' value='{html.escape(e.id)}'>"
+                         f"<button class='open' type='submit'>open live</button></form>{report}</div>")
     parts.append("</main>")
     return "\n".join(parts)
 
 
 # ------------------------------------------------------------------------------ sessions
+
+def _check_origin(request: Request) -> None:
+    """A session is opened by a POST from the lab's own pages: a page elsewhere cannot make a
+    visitor's browser open sessions (the per-client cap counts them against the visitor)."""
+    if not origin_allowed(request.headers, request.app.state.config.cors_origins):
+        raise HTTPException(403, f"sessions are opened from the lab's own pages, not from {request.headers.get('origin')}")
+
+
+def _start_page(title: str, action: str, fields: dict[str, str], text: str) -> str:
+    inputs = "".join(f"<input type='hidden' name='{html.escape(k)}' value='{html.escape(v)}'>" for k, v in fields.items())
+    return (f"<!doctype html><meta charset='utf-8'><title>Attitude Lab · {html.escape(title)}</title>{STYLE}"
+            f"<header><a style='color:#9cf' href='/'>Attitude Lab</a></header><main><h1>{html.escape(title)}</h1>"
+            f"<p>{html.escape(text)}</p><form method='post' action='{html.escape(action)}'>{inputs}"
+            "<button id='start' type='submit'>Start the live session</button></form></main>")
+
 
 def _start(request: Request, doc: dict, seed: Optional[int]):
     try:
@@ -70,15 +91,36 @@ def _start(request: Request, doc: dict, seed: Optional[int]):
     return RedirectResponse(f"/live/{s.id}?token={s.token}", status_code=303)
 
 
-@router.get("/live/new", include_in_schema=False)
-def live_new(request: Request, scenario: str, variant: Optional[str] = None, seed: Optional[int] = None):
-    doc = resolve_document(scenario, variant, {})
+@router.get("/live/new", response_class=HTMLResponse, include_in_schema=False)
+def live_new_page(scenario: str, variant: Optional[str] = None, seed: Optional[int] = None) -> str:
+    """A link opens a page with a button; only the button's POST starts a session."""
+    resolve_document(scenario, variant, {})  # 422 for an unknown scenario or variant
+    fields = {"scenario": scenario, **({"variant": variant} if variant else {}), **({"seed": str(seed)} if seed is not None else {})}
+    return _start_page(scenario, "/live/new", fields, "Opens a live session of this scenario.")
+
+
+async def _form(request: Request) -> dict[str, str]:
+    """The fields of a small urlencoded form (the body is already bounded by BodyGuard)."""
+    from urllib.parse import parse_qsl
+
+    return dict(parse_qsl((await request.body()).decode("utf-8", "replace"), keep_blank_values=True))
+
+
+@router.post("/live/new", include_in_schema=False)
+async def live_new(request: Request):
+    _check_origin(request)
+    form = await _form(request)
+    if not form.get("scenario"):
+        raise RequestError(422, [{"path": "scenario", "message": "expected a bundled scenario id"}])
+    seed = form.get("seed") or None
+    if seed is not None and not (seed.isdigit() and int(seed) < 2**63):
+        raise RequestError(422, [{"path": "seed", "message": f"expected a whole number from 0 to 2**63 - 1, got {seed!r}"}])
+    doc = resolve_document(form["scenario"], form.get("variant") or None, {})
     validate_doc(doc)
-    return _start(request, doc, seed)
+    return await asyncio.to_thread(_start, request, doc, int(seed) if seed else None)
 
 
-@router.get("/s/{sid}", include_in_schema=False)
-def open_share(sid: str, request: Request):
+def _share_document(request: Request, sid: str) -> tuple[dict, Optional[int]]:
     raw = request.app.state.storage.share(sid)
     if raw is None:
         raise HTTPException(404, f"no share {sid!r}")
@@ -87,19 +129,34 @@ def open_share(sid: str, request: Request):
     doc = copy.deepcopy(doc)
     doc["events"] = share.get("events") or []
     validate_doc(doc)
-    return _start(request, doc, share.get("seed"))
+    validate_events(doc, share.get("seed"))  # a stored timeline that no longer applies is a 422, not a dead session
+    return doc, share.get("seed")
 
 
-def _page(request: Request, s, port: int, control: bool) -> str:
-    host = request.url.hostname or "127.0.0.1"
+@router.get("/s/{sid}", response_class=HTMLResponse, include_in_schema=False)
+def open_share_page(sid: str, request: Request) -> str:
+    doc, _ = _share_document(request, sid)
+    return _start_page(f"shared run of {doc.get('name', 'a scenario')}", f"/s/{sid}", {},
+                       f"Replays the shared run: the same scenario, seed and timeline of {len(doc['events'])} events.")
+
+
+@router.post("/s/{sid}", include_in_schema=False)
+def open_share(sid: str, request: Request):
+    _check_origin(request)
+    doc, seed = _share_document(request, sid)
+    return _start(request, doc, seed)
+
+
+def _page(request: Request, s, control: bool) -> str:
     token = f"&token={s.token}" if control else ""
+    viewer = f"/live/{s.id}/viser/{'control' if control else 'view'}/"
     presenter = f"/live/{s.id}/view"
     extra = ("<p><button id='share-btn'>Share this run</button> <code id='share-url'></code></p>"
              f"<p>Presenter link (watch only): <a id='presenter' href='{presenter}'>{presenter}</a></p>") if control else \
         "<p><i>Presenter view: watching only.</i></p>"
     return f"""<!doctype html><meta charset='utf-8'><title>Attitude Lab · live</title>{STYLE}
 <header><a style='color:#9cf' href='/'>Attitude Lab</a> · live session <code>{s.id}</code> · <span id='status'>starting</span></header>
-<div class='live'><iframe id='viewer' src='http://{host}:{port}/'></iframe><aside>{extra}
+<div class='live'><iframe id='viewer' src='{viewer}'></iframe><aside>{extra}
 <p id='ended' style='color:#b00'></p><h4>Event timeline</h4><ol id='timeline'></ol></aside></div>
 <script>
 const sid = {json.dumps(s.id)}, q = {json.dumps(token)};
@@ -140,13 +197,16 @@ def live_page(sid: str, request: Request, token: Optional[str] = None):
     s = _session(request, sid)
     if token != s.token:
         return RedirectResponse(f"/live/{sid}/view", status_code=303)
-    return _page(request, s, s.ports[0], control=True)
+    page = HTMLResponse(_page(request, s, control=True))
+    # the control view's websocket goes through the lab's proxy, which reads the token here
+    page.set_cookie(cookie_name(sid), s.token, path=f"/live/{sid}/", httponly=True, samesite="strict")
+    return page
 
 
 @router.get("/live/{sid}/view", response_class=HTMLResponse, include_in_schema=False)
 def presenter_page(sid: str, request: Request):
     s = _session(request, sid)
-    return _page(request, s, s.ports[1], control=False)
+    return _page(request, s, control=False)
 
 
 @router.get("/api/live/{sid}", tags=["live"])
@@ -157,7 +217,7 @@ def live_state(sid: str, request: Request) -> dict:
             "status": f.get("status", "starting"), "t": f.get("t", 0.0), "playing": f.get("playing"),
             "speed": f.get("speed"), "events": f.get("events", []), "signals": f.get("signals", {}),
             "switches": f.get("switches", {}), "diverged": f.get("diverged"),
-            "presenter_url": f"/live/{s.id}/view", "pid": s.proc.pid}
+            "presenter_url": f"/live/{s.id}/view"}
 
 
 @router.post("/api/live/{sid}/command", tags=["live"])
@@ -212,6 +272,9 @@ def live_close(sid: str, request: Request, token: Optional[str] = None) -> dict:
 async def live_ws(websocket: WebSocket, sid: str, token: Optional[str] = None):
     """Frames out (``{"type": "frame", ...}``, ``{"type": "ended"}``); JSON commands in,
     each answered by ``{"type": "reply", ok, error?}``. Without the token commands are refused."""
+    if not origin_allowed(websocket.headers, websocket.app.state.config.cors_origins):
+        await websocket.close(code=1008)  # before accept: the handshake is answered 403
+        return
     await websocket.accept()
     manager = websocket.app.state.live
     s = manager.get(sid)
@@ -233,8 +296,11 @@ async def live_ws(websocket: WebSocket, sid: str, token: Optional[str] = None):
     try:
         while True:
             try:
-                cmd = await websocket.receive_json()
-            except (ValueError, json.JSONDecodeError):
+                cmd = loads_finite(await websocket.receive_text())
+            except NonFiniteNumber as e:
+                await websocket.send_json({"type": "reply", "ok": False, "error": str(e)})
+                continue
+            except (ValueError, KeyError):
                 await websocket.send_json({"type": "reply", "ok": False, "error": "expected a JSON object"})
                 continue
             if not isinstance(cmd, dict):
@@ -256,14 +322,14 @@ async def live_ws(websocket: WebSocket, sid: str, token: Optional[str] = None):
 # ------------------------------------------------------------------------------ reports
 
 _report_lock = threading.Lock()
+_REPORT_FILE = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,120}")
 
 
 @router.get("/reports/{paper}/{name}", include_in_schema=False)
 def report_file(paper: str, name: str, request: Request):
     from attlab.report import write_report
 
-    root = catalog.scenarios_root()
-    if not (root / paper).is_dir() or "/" in name or name.startswith("."):
+    if paper not in catalog.papers() or not _REPORT_FILE.fullmatch(name):
         raise HTTPException(404, "no such report")
     out = Path(request.app.state.config.data_dir) / "reports" / paper
     with _report_lock:

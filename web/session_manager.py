@@ -45,15 +45,14 @@ class Session:
     created: float = field(default_factory=time.time)
     last_seen: float = field(default_factory=time.time)
     owner: str = ""  # the client address that opened it
+    viser_key: str = ""  # opens the session's Viser servers; known to the lab server only
     subscribers: list = field(default_factory=list)  # (loop, asyncio.Queue)
     replies: dict = field(default_factory=dict)
     send_lock: threading.Lock = field(default_factory=threading.Lock)
 
 
 class SessionManager:
-    def __init__(self, host: str = "127.0.0.1", max_sessions: int = 40, idle_timeout: float = 120.0,
-                 max_per_client: int = 5):
-        self.host = host
+    def __init__(self, max_sessions: int = 40, idle_timeout: float = 120.0, max_per_client: int = 5):
         self.max_sessions = max_sessions
         self.max_per_client = max_per_client
         self.idle_timeout = idle_timeout
@@ -79,7 +78,8 @@ class SessionManager:
                 raise LabFull(f"you already have {len(mine)} live sessions open (at most {self.max_per_client} per "
                               "client); close one first")
         parent, child = self._ctx.Pipe(duplex=True)
-        proc = self._ctx.Process(target=session_main, args=(doc, seed, self.host, child), daemon=True)
+        key = secrets.token_hex(16)
+        proc = self._ctx.Process(target=session_main, args=(doc, seed, key, child), daemon=True)
         proc.start()
         child.close()
         if not parent.poll(timeout):
@@ -91,7 +91,7 @@ class SessionManager:
             raise ValueError(msg.get("error", "the live session failed to start"))
         sid = secrets.token_hex(8)
         s = Session(id=sid, token=secrets.token_urlsafe(12), doc=doc, seed=seed, proc=proc, conn=parent,
-                    ports=tuple(msg["ports"]), owner=owner)
+                    ports=tuple(msg["ports"]), owner=owner, viser_key=key)
         with self._lock:
             self.sessions[sid] = s
         threading.Thread(target=self._reader, args=(s,), daemon=True, name=f"live-{sid}").start()

@@ -14,6 +14,7 @@ from fastapi.responses import JSONResponse, Response, StreamingResponse
 
 from server.job_request import RequestError, resolve
 from server.models import ErrorResponse, JobAccepted, JobInfo, JobRequest
+from server.origin import origin_allowed
 from server.storage import TERMINAL
 
 router = APIRouter(prefix="/api/jobs", tags=["jobs"])
@@ -96,6 +97,9 @@ async def job_events(job_id: str, request: Request) -> StreamingResponse:
 
 @router.websocket("/{job_id}/ws")
 async def job_ws(websocket: WebSocket, job_id: str):
+    if not origin_allowed(websocket.headers, websocket.app.state.config.cors_origins):
+        await websocket.close(code=1008)  # before accept: the handshake is answered 403
+        return
     await websocket.accept()
     if websocket.app.state.storage.job(job_id) is None:
         await websocket.send_json({"error": f"no job {job_id!r}"})
@@ -109,12 +113,16 @@ async def job_ws(websocket: WebSocket, job_id: str):
         pass
 
 
-def _select(request: Request, job_id: str, members: Optional[str], signals: Optional[str]):
+# bytes one recorded float takes in each format (CSV: repr of a float64 and a comma)
+_BYTES_PER_VALUE = {"npz": 8, "json": 24, "csv": 25}
+
+
+def _select(request: Request, job_id: str, members: Optional[str], signals: Optional[str], fmt: str):
     row = _row(request, job_id)
     if row["status"] not in ("done", "diverged"):
         raise HTTPException(409, f"job {job_id} is {row['status']}; results exist once it is done")
-    d = request.app.state.storage.job_dir(job_id)
-    z = np.load(d / "result.npz")
+    storage = request.app.state.storage
+    z = storage.open_result(job_id, row["result_sha256"])
     names = sorted(k[len("signal__"):] for k in z.files if k.startswith("signal__"))
     chosen = names if not signals else [s.strip() for s in signals.split(",") if s.strip()]
     unknown = [s for s in chosen if s not in names]
@@ -123,15 +131,32 @@ def _select(request: Request, job_id: str, members: Optional[str], signals: Opti
     n = z["point"].shape[0]
     if members:
         try:
-            idx = [int(m) for m in members.split(",") if m.strip()]
+            idx = list(dict.fromkeys(int(m) for m in members.split(",") if m.strip()))  # each member once, in order
         except ValueError:
             raise RequestError(422, [{"path": "members", "message": "expected comma-separated member indices"}]) from None
         bad = [i for i in idx if not 0 <= i < n]
         if bad:
-            raise RequestError(422, [{"path": "members", "message": f"members {bad} not in [0, {n - 1}]"}])
+            raise RequestError(422, [{"path": "members", "message": f"members {bad[:10]} not in [0, {n - 1}]"}])
     else:
         idx = list(range(n))
+    # what the answer would weigh, from the arrays' headers, before any data is read
+    per_member = sum(int(np.prod(_shape(z, f"signal__{s}")[1:], dtype=np.int64)) for s in chosen)
+    size = per_member * len(idx) * _BYTES_PER_VALUE[fmt]
+    limit = request.app.state.config.limits.max_response_bytes
+    if size > limit:
+        raise RequestError(413, [{"path": "members", "message":
+                                  f"the response would be about {size / 1e6:.3g} MB ({len(idx)} members × {per_member} values "
+                                  f"as {fmt}); at most {limit / 1e6:.3g} MB: ask for fewer members or signals"}])
     return z, chosen, idx
+
+
+def _shape(z, key: str) -> tuple[int, ...]:
+    """An NPZ array's shape from its header, without reading its data."""
+    fmt = np.lib.format
+    with z.zip.open(f"{key}.npy") as fh:
+        version = fmt.read_magic(fh)
+        shape, _, _ = (fmt.read_array_header_1_0 if version == (1, 0) else fmt.read_array_header_2_0)(fh)
+    return shape
 
 
 @router.get("/{job_id}/result", responses={404: {"model": ErrorResponse}, 409: {"model": ErrorResponse}})
@@ -144,7 +169,7 @@ def job_result(job_id: str, request: Request, format: Optional[str] = Query(None
         if row["status"] not in ("done", "diverged"):
             raise HTTPException(409, f"job {job_id} is {row['status']}; results exist once it is done")
         return JSONResponse(json.loads((request.app.state.storage.job_dir(job_id) / "summary.json").read_text()))
-    z, chosen, idx = _select(request, job_id, members, signals)
+    z, chosen, idx = _select(request, job_id, members, signals, format)
     t = z["t"]
     if format == "npz":
         buf = io.BytesIO()

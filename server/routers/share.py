@@ -7,7 +7,7 @@ from typing import Any
 
 from fastapi import APIRouter, HTTPException, Request
 
-from server.job_request import RequestError, resolve_document, validate_doc
+from server.job_request import RequestError, resolve_document, validate_doc, validate_events
 from server.models import ErrorResponse, ShareAccepted, ShareRequest
 from server.sharing import canonical_json, share_id
 from sim_core.scenario import Event
@@ -25,6 +25,7 @@ def create_share(body: ShareRequest, request: Request) -> ShareAccepted:
             Event.model_validate(e)
         except Exception as err:
             raise RequestError(422, [{"path": f"events.{i}", "message": str(err).splitlines()[-1]}]) from None
+    validate_events(dict(doc, events=body.events), body.seed, prefix="events")
     canonical = canonical_json({"scenario": base, "variant": body.variant, "overrides": body.overrides,
                                 "seed": body.seed, "events": body.events})
     sid = share_id(canonical)

@@ -38,6 +38,8 @@ def command(lab, sid, token, **cmd):
 
 def open_live(page, lab, scenario):
     page.goto(f"{lab.url}/live/new?scenario={scenario}")
+    page.locator("#start").click()  # a link opens a page; the button's POST starts the session
+    page.wait_for_url("**/live/*?token=*")
     sid, token = page.url.split("/live/")[1].split("?token=")
     frame = page.frame_locator("#viewer")
     frame.locator("canvas").first.wait_for(timeout=VIEW_TIMEOUT)
@@ -48,7 +50,7 @@ def test_gallery_lists_every_scenario(page, lab):
     page.goto(lab.url + "/")
     ids = page.locator(".scenario").evaluate_all("els => els.map(e => e.dataset.id)")
     assert sorted(ids) == sorted(e.id for e in entries())
-    assert page.locator("a.open").count() == len(ids)
+    assert page.locator("button.open").count() == len(ids)
     assert page.locator("a[href='/reports/hu2017/index.html']").count() >= 1
 
 
@@ -120,6 +122,8 @@ def test_panel_fault_controller_share_and_presenter(page, browser, lab):
     assert "/s/" in url
     other = browser.new_page(viewport={"width": 1400, "height": 850})
     other.goto(url)
+    other.locator("#start").click()
+    other.wait_for_url("**/live/*?token=*")
     sid2, token2 = other.url.split("/live/")[1].split("?token=")
     assert sid2 != sid
     command(lab, sid2, token2, cmd="speed", value=100)

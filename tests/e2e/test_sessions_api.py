@@ -11,6 +11,7 @@ import httpx
 import pytest
 import websockets
 
+from tests import helpers
 from tests.helpers import LabServer
 
 
@@ -29,10 +30,7 @@ def server(tmp_path):
 
 
 def open_session(srv, scenario="demos/quadrotor_step"):
-    r = httpx.get(f"{srv.url}/live/new", params={"scenario": scenario}, timeout=60)
-    assert r.status_code == 303, r.text
-    sid, token = r.headers["location"].split("/live/")[1].split("?token=")
-    return sid, token
+    return helpers.open_session(srv.url, scenario)
 
 
 def test_websocket_api_drives_a_session(server):
@@ -80,7 +78,7 @@ def test_lab_full_and_idle_reaping(server):
     srv = server("--max-sessions", "2", "--idle-timeout", "3")
     a, _ = open_session(srv)
     b, _ = open_session(srv)
-    r = httpx.get(f"{srv.url}/live/new", params={"scenario": "demos/quadrotor_step"})
+    r = httpx.post(f"{srv.url}/live/new", data={"scenario": "demos/quadrotor_step"})
     assert r.status_code == 503 and "The lab is full" in r.text
     end = time.monotonic() + 20
     while time.monotonic() < end and httpx.get(f"{srv.url}/api/live/{a}").json()["alive"]:
@@ -97,7 +95,7 @@ def test_dead_session_is_reported_and_restarts_from_its_timeline(server):
     httpx.post(f"{srv.url}/api/live/{sid}/command", params={"token": token}, json={"cmd": "pause"})
     httpx.post(f"{srv.url}/api/live/{sid}/command", params={"token": token},
                json={"cmd": "set", "path": "faults.rotor1_weak.enabled", "value": True})
-    pid = httpx.get(f"{srv.url}/api/live/{sid}").json()["pid"]
+    pid = helpers.session_pid(srv)
 
     async def watch():
         async with websockets.connect(f"ws://127.0.0.1:{srv.port}/ws/live/{sid}?token={token}") as ws:
@@ -128,7 +126,7 @@ def test_dead_session_is_reported_and_restarts_from_its_timeline(server):
 def test_per_client_session_cap(server):
     srv = server("--max-sessions-per-client", "1")
     sid, token = open_session(srv)
-    r = httpx.get(f"{srv.url}/live/new", params={"scenario": "demos/quadrotor_step"})
+    r = httpx.post(f"{srv.url}/live/new", data={"scenario": "demos/quadrotor_step"})
     assert r.status_code == 503 and "at most 1 per client" in r.text
     httpx.delete(f"{srv.url}/api/live/{sid}", params={"token": token})
     open_session(srv)  # room again once the first is closed
