@@ -5,7 +5,12 @@
 - live, API: from requesting ``/live/new`` (which starts the session process and its Viser
   servers) to the first frame on the session's WebSocket;
 - live, browser (``--browser``, Debian's Chromium through Playwright): from ``page.goto`` of
-  ``/live/new`` to the 3-D canvas inside the viewer and the panel's first control.
+  ``/live/new`` to the 3-D canvas inside the viewer and the panel's first control;
+- cold kernel cache: ``attlab serve`` on an empty ``--cache-dir`` (it compiles every kernel
+  under the cache lock before it answers), against the same with the cache warm;
+- ``scripts/lab`` on an environment that is already current (the README's first command the
+  second time: it checks its install stamp and installs nothing) against ``attlab serve``
+  started directly, in the same run.
 
 ``python bench/bench_startup.py [--repeat 3] [--browser]``
 """
@@ -68,6 +73,33 @@ def browser_load(srv) -> tuple[float, float]:
     return canvas, panel
 
 
+def scripts_lab_ready() -> float:
+    """Seconds from starting ``scripts/lab`` to its first 200, on an environment that is current."""
+    import os
+    import signal
+    import subprocess
+
+    from tests.helpers import free_port
+
+    port = free_port()
+    with tempfile.TemporaryDirectory() as d:
+        t0 = time.perf_counter()
+        proc = subprocess.Popen([str(ROOT / "scripts" / "lab"), "--port", str(port)], cwd=ROOT, start_new_session=True,
+                                env={**os.environ, "ATTLAB_DATA": d}, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            while True:
+                try:
+                    if httpx.get(f"http://127.0.0.1:{port}/api/scenarios", timeout=1).status_code == 200:
+                        return time.perf_counter() - t0
+                except httpx.HTTPError:
+                    time.sleep(0.05)
+                if proc.poll() is not None:
+                    raise RuntimeError(f"scripts/lab exited with {proc.returncode}")
+        finally:
+            os.killpg(proc.pid, signal.SIGINT)
+            proc.wait(timeout=20)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
@@ -87,7 +119,20 @@ def main() -> int:
                     panels.append(p)
             finally:
                 srv.stop()
+    with tempfile.TemporaryDirectory() as d:
+        t0 = time.perf_counter()
+        srv = LabServer(Path(d) / "data", "--cache-dir", str(Path(d) / "cache"), start_timeout=300).start()
+        cold = time.perf_counter() - t0
+        srv.stop()
+        t0 = time.perf_counter()
+        srv = LabServer(Path(d) / "data", "--cache-dir", str(Path(d) / "cache")).start()
+        warm = time.perf_counter() - t0
+        srv.stop()
+    lab_times = [scripts_lab_ready() for _ in range(args.repeat)]
     med = statistics.median
+    print(f"cold kernel cache: attlab serve ready in {cold:.2f} s; the same with the cache warm {warm:.2f} s")
+    print(f"scripts/lab (environment current) ready: median {med(lab_times):.2f} s = "
+          f"{med(lab_times) / med(serve):.2f}x attlab serve started directly")
     print(f"attlab serve ready: median {med(serve):.2f} s (runs: {', '.join(f'{x:.2f}' for x in serve)})")
     print(f"first live frame (API, from /live/new): median {med(frames):.2f} s")
     if canvases:

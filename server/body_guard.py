@@ -49,6 +49,8 @@ class BodyGuard:
                 loads_finite(bytes(body))
             except NonFiniteNumber as e:
                 return await _reply(send, 422, [{"path": e.path or "body", "message": str(e)}])
+            except RecursionError:
+                return await _reply(send, 422, [{"path": "body", "message": "JSON nested too deeply"}])
             except ValueError:
                 pass
         replayed = False

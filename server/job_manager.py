@@ -155,7 +155,8 @@ class JobManager:
                 spec = self._spec(c["job_id"])
             except (OSError, ValueError) as e:  # its folder is gone, unreadable or full: fail it, clearly
                 print(f"job {c['job_id']}: cannot read its files in {self.storage.job_dir(c['job_id'])}: {e}", flush=True)
-                self._fail(c["job_id"], "the job's files on the server cannot be read; see the server's log")
+                self._fail(c["job_id"], f"job {c['job_id']}: its files on the server cannot be read "
+                                        f"({getattr(e, 'strerror', None) or type(e).__name__}); see the server's log")
                 continue
             chunk_spec = {"doc": spec["doc"], "point": spec["points"][c["point"]], "members": c["members"],
                           "member_offset": c["member_offset"], "seed": spec["seed"],
@@ -242,7 +243,7 @@ class JobManager:
                     self._merge(r.job_id)
                 except OSError as e:  # a full or unwritable data directory fails the job, clearly
                     print(f"job {r.job_id}: cannot store the result in {self.storage.job_dir(r.job_id)}: {e}", flush=True)
-                    self._fail(r.job_id, f"the server cannot store the result: {e.strerror or e}")
+                    self._fail(r.job_id, f"job {r.job_id}: the server cannot store the result ({e.strerror or type(e).__name__})")
         elif kind == "error":  # the scenario itself fails: deterministic, no retry
             self.storage.set_chunk(r.job_id, r.idx, status="failed", error=msg, pid=None)
             self._fail(r.job_id, msg)

@@ -300,7 +300,7 @@ async def live_ws(websocket: WebSocket, sid: str, token: Optional[str] = None):
             except NonFiniteNumber as e:
                 await websocket.send_json({"type": "reply", "ok": False, "error": str(e)})
                 continue
-            except (ValueError, KeyError):
+            except (ValueError, KeyError, RecursionError):
                 await websocket.send_json({"type": "reply", "ok": False, "error": "expected a JSON object"})
                 continue
             if not isinstance(cmd, dict):
