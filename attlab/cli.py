@@ -67,30 +67,27 @@ class _LazyProgress:
 
 
 def _cmd_run(args) -> int:
-    from sim_core.batch import run_batch
-    from sim_core.scenario import ScenarioError, apply_overrides, parse_override, read_document, validate
+    from sim_core.scenario import ScenarioError, parse_override
 
-    from attlab import catalog
+    from attlab.api import run_document, scenario_document
     from attlab.output import write_all
 
     try:
-        path = catalog.resolve(args.file)
-        doc = read_document(path)
         overrides = dict(parse_override(s) for s in args.set or [])
-        doc = apply_overrides(doc, overrides, str(path))
+        document = scenario_document(args.file, overrides=overrides)
         if args.members < 1:
             raise ScenarioError(f"--members: expected a whole number >= 1, got {args.members}")
         if args.seed is not None and not 0 <= args.seed < 2**63:
             raise ScenarioError(f"--seed: expected a whole number from 0 to 2**63 - 1, got {args.seed}")
         if args.out:
             _check_out_dir(Path(args.out))
-        name = validate(doc, str(path)).name
+        name = document.scenario.name
     except ScenarioError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     prog = _LazyProgress(name, enabled=sys.stderr.isatty() or not args.json)
     try:  # large batches run in member chunks (sim_core/batch.py), merged into one result
-        result = run_batch(doc, args.members, seed=args.seed, source=str(path), progress=prog)
+        result = run_document(document, members=args.members, seed=args.seed, progress=prog)
     except ScenarioError as e:
         prog.close()
         print(f"error: {e}", file=sys.stderr)
@@ -99,7 +96,7 @@ def _cmd_run(args) -> int:
     summary = result.summary()
     if args.out:
         try:
-            summary["files"] = write_all(result, Path(args.out))
+            summary["files"] = write_all(result.raw, Path(args.out))
         except OSError as e:
             print(f"error: --out {args.out}: cannot write the results there: {e.strerror or e}", file=sys.stderr)
             return 2
@@ -164,34 +161,35 @@ def _fmt(v) -> str:
 def _cmd_verify(args) -> int:
     from sim_core.scenario import ScenarioError
 
-    from attlab.verify import claim_test, row_json, verify
+    from attlab.api import verify_rows
 
     try:
-        rows = verify(args.refs, jobs=args.jobs)
+        rows = verify_rows(args.refs, jobs=args.jobs)
     except ScenarioError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     if args.json:
-        print(json.dumps([row_json(r) for r in rows], indent=2))
+        print(json.dumps(rows, indent=2))
     else:
         from rich.console import Console
         from rich.table import Table
 
         t = Table("case", "claim", "kind", "paper", "measured", "test", "holds", "status", box=None)
         for r in rows:
-            style = {"holds": "green", "FAILED": "bold red", "mismatch": "yellow", "NOW-HOLDS": "bold magenta"}[r.status]
-            t.add_row(r.scenario, r.claim, r.kind, _fmt(r.paper), _fmt(r.measured), claim_test(r),
-                      "yes" if r.holds else "no", f"[{style}]{r.status}[/{style}]")
+            style = {"holds": "green", "FAILED": "bold red", "mismatch": "yellow", "NOW-HOLDS": "bold magenta"}[r["status"]]
+            measured = r.get("measured_text") or _fmt(r["measured"])
+            t.add_row(r["scenario"], r["claim"], r["kind"], _fmt(r["paper"]), measured, r["test"],
+                      "yes" if r["holds"] else "no", f"[{style}]{r['status']}[/{style}]")
         Console(width=160).print(t)
-        bad = [r for r in rows if not r.ok]
+        bad = [r for r in rows if not r["ok"]]
         if bad:
-            print(f"{len(bad)} claim(s) not as declared: " + ", ".join(f"{r.scenario}:{r.claim} ({r.status})" for r in bad),
+            print(f"{len(bad)} claim(s) not as declared: " + ", ".join(f"{r['scenario']}:{r['claim']} ({r['status']})" for r in bad),
                   file=sys.stderr)
-    return 1 if any(not r.ok for r in rows) else 0
+    return 1 if any(not r["ok"] for r in rows) else 0
 
 
 def _cmd_claims(args) -> int:
-    from attlab.verify import claims_table
+    from attlab.claims import claims_table
 
     print(claims_table())
     return 0

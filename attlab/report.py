@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from attlab.verify import _run, claim_files, claim_test, row_json
+from attlab.claims import _run, claim_files, claim_test, row_json
 from sim_core import kernel_cache
 from sim_core.claims import evaluate
 from sim_core.math import euler321_from_quat

@@ -129,7 +129,7 @@ def test_no_construction_check_is_counted_as_a_reproduction():
 
 
 def test_readme_counts_claims_by_kind_from_the_files():
-    from attlab.verify import claims_table
+    from attlab.claims import claims_table
 
     readme = (ROOT / "README.md").read_text()
     m = re.search(r"<!-- claims-table -->\n(.*?)\n<!-- /claims-table -->", readme, re.S)

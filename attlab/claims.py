@@ -1,4 +1,5 @@
-"""``attlab verify``: run every claim of the chosen scenarios and compare with the paper.
+"""The papers' claims (``attlab verify``, ``attlab claims``): run every claim of the chosen
+scenarios and compare with the paper.
 
 Each (scenario, variant) run is independent, so they are spread over worker processes."""
 
