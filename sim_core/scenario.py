@@ -26,13 +26,15 @@ import sim_core.observers  # noqa: F401
 import sim_core.plants  # noqa: F401
 from sim_core.actuators.chain import ActuatorParams
 from sim_core.actuators.faults import FaultParams
-from sim_core.disturbances.time_functions import DisturbanceParams
-from sim_core.registry import component, components, params_union
+from sim_core.disturbances.time_functions import disturbance_model
+from sim_core.registry import component, components, load_plugins, params_union
 from sim_core.sensors.attitude_noise import AttitudeNoiseParams
 from sim_core.sensors.rate_gyro import RateGyroParams
 from sim_core.types import FiniteFloat, NonNegFloat, PosFloat, Quaternion, Vector3
 
+load_plugins()  # components of other installed packages, before the model is built from the registry
 PlantParams = params_union("plant")
+DisturbanceParams = disturbance_model()
 ControllerParams = params_union("controller")
 _obs = components("observer")
 ObserverParams = params_union("observer") if _obs else type(None)
@@ -98,7 +100,7 @@ class Metric(_Model):
     name: str
     kind: Literal[
         "settling_time", "steady_state_error", "steady_state_max", "overshoot", "energy", "effort", "rmse", "final",
-        "max", "max_abs", "euler_path_length", "crossing",
+        "max", "max_abs", "euler_path_length", "crossing", "path_length",
     ]
     signal: str = Field(description="recorded signal name (its norm over components is used)")
     component: Optional[int] = Field(default=None, description="use one component instead of the norm")
@@ -185,7 +187,8 @@ class Figure(_Model):
     component: Optional[int] = Field(default=None, description="one component (default: all, or the norm)")
     norm: bool = Field(default=False, description="plot the Euclidean norm over components")
     cumulative_energy: bool = Field(default=False, description="plot ∫‖signal‖² dt instead")
-    path3d: bool = Field(default=False, description="3-D path of the 3-2-1 Euler angles of a quaternion signal")
+    path3d: bool = Field(default=False, description="3-D path: the 3-2-1 Euler angles of a quaternion signal, "
+                         "or a 3-vector signal as it is (e.g. a relative position)")
     log: bool = False
     t_max: Optional[PosFloat] = None
     all_members: bool = Field(default=False, description="draw every member of a batch (a family of curves)")

@@ -8,83 +8,172 @@ disturbance axes (3 torque axes, or force + torque for the relative-pose plant):
 
 e.g. seed-000 §6.1, ``d = 0.01 [sin t, cos t, sin 2t]`` is three sinusoid terms or one with
 ``frequency: [1, 1, 2]`` and ``phase: [0, 1.5708, 0]``. Nothing here evaluates user text.
+Each term kind is a registered :class:`DisturbanceTerm`, so other packages may add kinds.
 """
 
 from __future__ import annotations
 
-from typing import Annotated, Literal, Optional, Union
+from typing import Annotated, Any, ClassVar, Literal, Optional, Sequence, Union
 
 import numpy as np
-from pydantic import BaseModel, Field
+from pydantic import BaseModel, Field, create_model
 
+from sim_core.registry import ComponentParams, components, register
 from sim_core.types import FiniteFloat, NonNegFloat
 
 Vec = list[FiniteFloat]
 
 
-class _Term(BaseModel):
-    model_config = {"extra": "forbid"}
+class DisturbanceTerm:
+    """The disturbance-term contract: one term of ``d(t)``, evaluated for every member at once.
+
+    Built from the term's parameters of every member (``params``, same kind) and the number of
+    disturbance axes ``size`` (3 torque axes in N m; 6 for the relative-pose plant: force in N,
+    then torque in N m, follower axes). ``__call__(t)`` returns ``(B, size)``. ``components``
+    says how many axes a term's parameters give, so a mismatch is an error naming the term."""
+
+    Params: ClassVar[type[BaseModel]]
+    kind: ClassVar[str]
+    description: ClassVar[str] = ""
+
+    def __init__(self, params: Sequence[BaseModel], size: int):
+        self.B, self.size = len(params), size
+
+    @staticmethod
+    def components(params: BaseModel) -> int:
+        raise NotImplementedError
+
+    def per_member(self, params: Sequence[BaseModel], name: str) -> np.ndarray:
+        """Field ``name`` of every member's term, broadcast to ``(B, size)``."""
+        return np.asarray([np.broadcast_to(np.asarray(getattr(p, name), float), (self.size,)) for p in params])
+
+    def __call__(self, t: float) -> np.ndarray:
+        raise NotImplementedError
 
 
-class Constant(_Term):
+class ConstantParams(ComponentParams):
     kind: Literal["constant"] = "constant"
     value: Vec
 
 
-class Sinusoid(_Term):
+@register("disturbance")
+class Constant(DisturbanceTerm):
+    """``a``."""
+
+    Params = ConstantParams
+
+    def __init__(self, params, size):
+        super().__init__(params, size)
+        self.value = self.per_member(params, "value")
+
+    @staticmethod
+    def components(p):
+        return len(p.value)
+
+    def __call__(self, t):
+        return self.value
+
+
+class SinusoidParams(ComponentParams):
     kind: Literal["sinusoid"] = "sinusoid"
     amplitude: Vec
     frequency: Union[FiniteFloat, Vec] = Field(default=1.0, description="angular frequency, rad/s")
     phase: Union[FiniteFloat, Vec] = Field(default=0.0, description="phase, rad")
 
 
-class Step(_Term):
+@register("disturbance")
+class Sinusoid(DisturbanceTerm):
+    """``a ⊙ sin(ω t + φ)``."""
+
+    Params = SinusoidParams
+
+    def __init__(self, params, size):
+        super().__init__(params, size)
+        self.a, self.w, self.phi = (self.per_member(params, n) for n in ("amplitude", "frequency", "phase"))
+
+    @staticmethod
+    def components(p):
+        return len(p.amplitude)
+
+    def __call__(self, t):
+        return self.a * np.sin(self.w * t + self.phi)
+
+
+class StepParams(ComponentParams):
     kind: Literal["step"] = "step"
     value: Vec
     time: NonNegFloat = 0.0
     until: Optional[NonNegFloat] = None
 
 
-class Ramp(_Term):
+@register("disturbance")
+class Step(DisturbanceTerm):
+    """``a`` for ``t0 <= t < t1`` (``t1`` = ∞ unless ``until`` is given)."""
+
+    Params = StepParams
+
+    def __init__(self, params, size):
+        super().__init__(params, size)
+        self.value = self.per_member(params, "value")
+        self.t0 = params[0].time
+        self.t1 = np.inf if params[0].until is None else params[0].until
+
+    @staticmethod
+    def components(p):
+        return len(p.value)
+
+    def __call__(self, t):
+        return self.value if self.t0 <= t < self.t1 else np.zeros_like(self.value)
+
+
+class RampParams(ComponentParams):
     kind: Literal["ramp"] = "ramp"
     slope: Vec
     start: NonNegFloat = 0.0
 
 
-Term = Annotated[Union[Constant, Sinusoid, Step, Ramp], Field(discriminator="kind")]
+@register("disturbance")
+class Ramp(DisturbanceTerm):
+    """``a (t - t0)`` for ``t >= t0``."""
+
+    Params = RampParams
+
+    def __init__(self, params, size):
+        super().__init__(params, size)
+        self.slope = self.per_member(params, "slope")
+        self.t0 = params[0].start
+
+    @staticmethod
+    def components(p):
+        return len(p.slope)
+
+    def __call__(self, t):
+        return self.slope * (t - self.t0) if t >= self.t0 else np.zeros_like(self.slope)
 
 
-class DisturbanceParams(BaseModel):
-    model_config = {"extra": "forbid"}
-    enabled: bool = True
-    terms: list[Term] = []
-
-
-def term_size(term: _Term) -> int:
-    return len(getattr(term, "value", None) or getattr(term, "amplitude", None) or getattr(term, "slope"))
+def disturbance_model() -> type[BaseModel]:
+    """The ``disturbance`` block's model over every registered term kind (built once the
+    registry is complete, plugins included)."""
+    models = [cls.Params for cls in components("disturbance").values()]
+    term: Any = models[0] if len(models) == 1 else Annotated[Union[tuple(models)], Field(discriminator="kind")]
+    return create_model("DisturbanceParams", __config__={"extra": "forbid"}, enabled=(bool, True),
+                        terms=(list[term], []))
 
 
 class Disturbance:
-    """``d(t)`` for every member: ``(B, n)``; members may differ in their term values."""
+    """``d(t)`` for every member: ``(B, n)``, the sum of the terms; members may differ in
+    their term values."""
 
-    def __init__(self, members: list[DisturbanceParams], size: int):
+    def __init__(self, members: list[BaseModel], size: int):
         self.size = size
         self.enabled = members[0].enabled
-        self.terms = []
-        base = members[0].terms
-        for k, term in enumerate(base):
-            if term_size(term) != size:
-                raise ValueError(f"disturbance.terms.{k}: expected {size} components, got {term_size(term)}")
-            per = [m.terms[k] for m in members]
-            arr = lambda name: np.asarray([np.broadcast_to(np.asarray(getattr(p, name), float), (size,)) for p in per])  # noqa: E731
-            if term.kind == "constant":
-                self.terms.append(("constant", arr("value")))
-            elif term.kind == "sinusoid":
-                self.terms.append(("sinusoid", arr("amplitude"), arr("frequency"), arr("phase")))
-            elif term.kind == "step":
-                self.terms.append(("step", arr("value"), term.time, np.inf if term.until is None else term.until))
-            else:
-                self.terms.append(("ramp", arr("slope"), term.start))
+        self.terms: list[DisturbanceTerm] = []
+        cls_of = components("disturbance")
+        for k, term in enumerate(members[0].terms):
+            cls = cls_of[term.kind]
+            if cls.components(term) != size:
+                raise ValueError(f"disturbance.terms.{k}: expected {size} components, got {cls.components(term)}")
+            self.terms.append(cls([m.terms[k] for m in members], size))
         self.B = len(members)
 
     def __call__(self, t: float) -> np.ndarray:
@@ -92,14 +181,5 @@ class Disturbance:
         if not self.enabled:
             return out
         for term in self.terms:
-            kind = term[0]
-            if kind == "constant":
-                out = out + term[1]
-            elif kind == "sinusoid":
-                out = out + term[1] * np.sin(term[2] * t + term[3])
-            elif kind == "step":
-                if term[2] <= t < term[3]:
-                    out = out + term[1]
-            elif t >= term[2]:
-                out = out + term[1] * (t - term[2])
+            out = out + term(t)
         return out
