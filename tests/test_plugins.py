@@ -70,7 +70,7 @@ def test_the_plugin_validates_and_runs_from_python(plugin_python):
 
 
 def test_the_example_package_tests_pass(plugin_python):
-    _run(plugin_python, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(EXAMPLE / "tests"))
+    _run(plugin_python, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--pyargs", "attlab_saturated_pd")
 
 
 def test_without_the_package_the_kind_is_unknown():

@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from attlab_saturated_pd.disturbance import SquareWave, SquareWaveParams
-from attlab_saturated_pd.law import SaturatedPD, SaturatedPDParams
+from ..disturbance import SquareWave, SquareWaveParams
+from ..law import SaturatedPD, SaturatedPDParams
 
 
 class _Plant:

@@ -1,0 +1,1 @@
+"""The package's tests, shipped with it (``python -m pytest --pyargs attlab_saturated_pd``)."""
