@@ -31,6 +31,20 @@ def test_every_claim_is_as_declared(rows):
     assert by[("hu2011_stuck_case_ii", "asmc-0.01")]["measured"] > by[("hu2011_stuck_case_i", "asmc-0.01")]["measured"]
     # the documented mismatches really do not hold
     assert not by[("hu2011_stuck_case_i", "settle-100s")]["holds"]
+    # with the time-varying part of the disturbance the AISMC keeps a small residual; with the
+    # constant part only (Remark 5's condition) it reaches zero steady error
+    for case in ("normal", "outage", "stuck_case_i", "stuck_case_i_inverse", "stuck_case_ii", "stuck_case_ii_inverse"):
+        tv, const = by[(f"hu2011_{case}", "zero-error")], by[(f"hu2011_{case}", "zero-error-constant")]
+        assert 1e-4 < tv["measured"] < 1e-3 and const["measured"] < 1e-4
+        assert by[(f"hu2011_{case}", "pid-vs-aismc")]["metric"] == "pid.iae / aismc.iae"  # a transient metric
+    # the stuck fault is harder than the outage for the ASMC (a constant torque it cannot integrate away)
+    assert by[("hu2011_stuck_case_i", "stuck-vs-outage-asmc")]["holds"]
+
+
+def test_disturbance_has_time_varying_and_constant_parts(scenario_doc):
+    for case in ("normal", "outage", "stuck_case_i", "stuck_case_i_inverse", "stuck_case_ii", "stuck_case_ii_inverse"):
+        kinds = [t["kind"] for t in scenario_doc(f"hu2011/{case}")["disturbance"]["terms"]]
+        assert kinds == ["constant", "sinusoid"], case
 
 
 def test_distribution_from_geometry():

@@ -1,8 +1,9 @@
 # Hu, Zhang, Huo & Xiao (2011), Chinese Journal of Aeronautics 24: the model shared by every
 # case. The extraction lost Table 1 and Eq. (28): the inertia, thruster geometry, initial
-# attitude, disturbance values, gains, step and duration below are OURS (research notes
-# seed-004.md §3), kept as named parameters; only θ = 5°, the 45° in-plane direction, the
-# fault time 5 s and the stuck values ±0.5 / ±1.0 are the paper's.
+# attitude, disturbance values, gains, step and duration below are OURS, kept as named
+# parameters; only θ = 5°, the 45° in-plane direction, the fault time 5 s, the stuck values
+# ±0.5 / ±1.0 and the disturbance's form ("time varying plus constant parts", Sec. 4) are the
+# paper's.
 plant:
   kind: rigid_spacecraft
   inertia: [[20, 0, 0.9], [0, 17, 0], [0.9, 0, 15]]            # ours
@@ -14,7 +15,11 @@ actuators:
   allocation: transpose                                        # u = Dᵀ v, as reconstructed
 disturbance:
   terms:
-    - {kind: constant, value: [0.005, 0.005, 0.005]}           # ours; constant part only (see description)
+    - {kind: constant, value: [0.005, 0.005, 0.005]}           # constant part (value ours)
+    - kind: sinusoid                                           # time-varying part (amplitude, frequencies ours)
+      amplitude: [0.002, 0.002, 0.002]                         # 2e-3 [sin 0.1t, cos 0.1t, sin 0.2t] N·m
+      frequency: [0.1, 0.1, 0.2]
+      phase: [0.0, 1.5707963267948966, 0.0]
 reference: {quaternion: [1, 0, 0, 0]}
 controller:
   kind: adaptive_integral_sliding_mode
@@ -36,6 +41,15 @@ variants:
   pid:
     controller: {kind: quaternion_pid, kp: 180.0, ki: 12.0, kd: 300.0}           # form and gains ours
     record: [q, omega, attitude_error_vector, actuator_output, command, torque]
+    metrics:                                                   # the PID has no adaptive estimates
+      - {name: steady_error, kind: steady_state_max, signal: attitude_error_vector, window: 20.0}
+      - {name: iae, kind: effort, signal: attitude_error_vector}
+      - {name: settle_1e2, kind: settling_time, signal: attitude_error_vector, threshold: 0.01}
+      - {name: settle_1e3, kind: settling_time, signal: attitude_error_vector, threshold: 0.001}
+      - {name: peak_force, kind: max, signal: actuator_output}
+      - {name: fuel, kind: effort, signal: actuator_output}
+  aismc_constant:                                              # Remark 5's condition: the constant part only
+    disturbance: {terms: [{kind: constant, value: [0.005, 0.005, 0.005]}]}
 integrator: {method: rk4, step: 0.01, duration: 200.0, record_every: 10}
 record: [q, omega, attitude_error_vector, actuator_output, command, torque, controller_alpha_hat]
 metrics:
@@ -44,6 +58,14 @@ metrics:
   - {name: settle_1e3, kind: settling_time, signal: attitude_error_vector, threshold: 0.001}
   - {name: peak_force, kind: max, signal: actuator_output}
   - {name: fuel, kind: effort, signal: actuator_output}
+  - {name: faulty_force_final, kind: final, signal: actuator_output, component: 0}
+  # integrated attitude error ∫‖q_v‖ dt over the whole run (transient and steady state)
+  - {name: iae, kind: effort, signal: attitude_error_vector}
+  # adaptive estimates α̂1, α̂2 (Eq. (17)): the final value and the mean over the last 100 s
+  - {name: alpha1_final, kind: final, signal: controller_alpha_hat, component: 0}
+  - {name: alpha1_late, kind: steady_state_error, signal: controller_alpha_hat, component: 0, window: 100.0}
+  - {name: alpha2_final, kind: final, signal: controller_alpha_hat, component: 1}
+  - {name: alpha2_late, kind: steady_state_error, signal: controller_alpha_hat, component: 1, window: 100.0}
 figures:
   - {id: "attitude error", title: "Attitude error ‖q_v‖", signal: attitude_error_vector, norm: true, log: true, ylabel: "‖q_v‖"}
   - {id: "thruster forces", title: "Thruster forces (thruster 1 is the faulty one)", signal: actuator_output, t_max: 60.0, ylabel: "F (N)"}

@@ -1,28 +1,40 @@
 extends: _common.yaml
 name: hu2011_normal
 description: >
-  Hu et al. 2011: Normal operation (no fault), under AISMC, ASMC (K_I = 0) and a PID (ours). Constant disturbance
-  only, so that the integral term's zero steady-state error is visible. Inertia, geometry,
-  gains and initial attitude are ours (the paper's Table 1 is missing); which thruster fails is ours.
+  Hu et al. 2011: Normal operation (no fault), under AISMC, ASMC (K_I = 0) and a PID (ours). The disturbance
+  has the paper's "time varying plus constant parts" (Sec. 4); its values are in the paper's
+  missing Table 1, so the constant 5e-3 N·m per axis and the time-varying part 2e-3 [sin 0.1t,
+  cos 0.1t, sin 0.2t] N·m are ours. The variant aismc_constant keeps the constant part only,
+  Remark 5's condition for zero steady-state error. Inertia, geometry, gains and initial
+  attitude are ours (Table 1 is missing); which thruster fails is ours.
 claims:
   - id: zero-error
     quote: "high precise attitude control with zero steady-error is successfully achieved using various scenarios of stuck failures in actuators"
     metric: aismc.steady_error
-    paper: 0.0001
+    paper: 0.0
+    bound: 0.0001
+    relation: less_than
+    kind: known-mismatch
+    reason: "'zero' read as max ‖q_v‖ over the last 20 s below 1e-4 (our bound). With the time-varying part of the disturbance (ours) the AISMC keeps a residual of 2.2e-04: the integral term rejects the constant part only, the sinusoids leave a forced response through the boundary layer."
+  - id: zero-error-constant
+    quote: "an integral feedback is involved, which will achieve zero steady-error in the presence of constant disturbance torques or stuck failures (Remark 5)"
+    metric: aismc_constant.steady_error
+    paper: 0.0
+    bound: 0.0001
     relation: less_than
     kind: reproduces
-    reason: "max ‖q_v‖ over the last 20 s below 1e-4 (the research runs: 5e-8 to 9e-5 with these placeholders)"
+    reason: "Remark 5's condition: the same run with the constant part of the disturbance only; 'zero' read as max ‖q_v‖ over the last 20 s below 1e-4 (our bound). Measured 5.0e-08."
   - id: aismc-vs-asmc
     quote: "the performance of the proposed design is better than the other two controllers"
     metric: asmc.steady_error / aismc.steady_error
-    paper: 10.0
+    bound: 10.0
     relation: greater_than
-    kind: reproduces
-    reason: "ASMC has no integral term: a steady offset against the constant torque"
+    kind: known-mismatch
+    reason: "steady error (max ‖q_v‖, last 20 s) of the ASMC, which has no integral term, over the AISMC's; 10x is our bound. Measured 3.27: the AISMC is more accurate, but by less than our 10x once the time-varying part (ours) sets both residuals."
   - id: pid-vs-aismc
     quote: "for PID case, it exhibits poor performance in maneuvering"
-    metric: pid.steady_error / aismc.steady_error
-    paper: 1.0
+    metric: pid.iae / aismc.iae
+    bound: 1.1
     relation: greater_than
     kind: reproduces
-    reason: "PID form and gains are ours"
+    reason: "a transient test: the integrated attitude error ∫‖q_v‖ dt over the run, PID over AISMC, above 1.1 (our 10 % margin); PID form and gains are ours. Measured 1.52."
