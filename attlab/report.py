@@ -35,15 +35,31 @@ def _draw(fig_spec, results: dict, path: Path) -> None:
     names = fig_spec.variants or list(results)
     colors = ["tab:red", "tab:blue", "tab:green", "tab:purple", "tab:orange"]
     if fig_spec.path3d:
+        # a quaternion signal: its 3-2-1 Euler angles in degrees; a 3-vector signal (a relative
+        # position, say): the vector itself, start and end marked
         fig = plt.figure(figsize=(6.4, 5.2))
         ax = fig.add_subplot(projection="3d")
+        quaternion = results[names[0]].signals[fig_spec.signal].shape[-1] == 4
         for c, n in zip(colors, names):
-            e = np.degrees(np.unwrap(euler321_from_quat(results[n].signals[fig_spec.signal][0]), axis=0))
-            ax.plot(e[:, 2], e[:, 1], e[:, 0], color=c, label=n)
-        ax.set_xlabel("roll (deg)")
-        ax.set_ylabel("pitch (deg)")
-        ax.set_zlabel("yaw (deg)")
-        ax.legend()
+            x = results[n].signals[fig_spec.signal][0]
+            if quaternion:
+                e = np.degrees(np.unwrap(euler321_from_quat(x), axis=0))
+                xyz = e[:, [2, 1, 0]]
+            else:
+                xyz = fig_spec.scale * x
+            ax.plot(xyz[:, 0], xyz[:, 1], xyz[:, 2], color=c, label=n)
+            if not quaternion:
+                ax.scatter(*xyz[-1], color=c, marker="o", s=14)
+        if quaternion:
+            ax.set_xlabel("roll (deg)")
+            ax.set_ylabel("pitch (deg)")
+            ax.set_zlabel("yaw (deg)")
+        else:
+            ax.scatter(*(fig_spec.scale * results[names[0]].signals[fig_spec.signal][0, 0]), color="k", marker="x", s=30,
+                       label="start")
+            for set_label, axis in zip((ax.set_xlabel, ax.set_ylabel, ax.set_zlabel), "xyz"):
+                set_label(f"{axis} ({fig_spec.ylabel})" if fig_spec.ylabel else axis)
+        ax.legend(fontsize=8)
     else:
         first = results[names[0]].signals[fig_spec.signal][0]
         comps = 1 if (fig_spec.norm or fig_spec.cumulative_energy or first.ndim == 1 or fig_spec.component is not None) else first.shape[-1]

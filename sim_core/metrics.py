@@ -14,6 +14,9 @@ norm over the components, its largest |component| (``reduce: max_abs``), or one 
 - RMSE ``sqrt(mean y²)`` (over the final ``window`` when given), final value, maximum
 - Euler-angle path length: ``Σ ‖Θ_{k+1} - Θ_k‖`` of the unwrapped 3-2-1 angles of a quaternion
   signal (seed-000 Fig. 13)
+- path length of a vector signal: ``Σ ‖x_{k+1} - x_k‖`` over the recorded samples, e.g. the
+  length of a relative-position trajectory (a polygon through the samples: a lower bound of
+  the true length that converges as the record gets finer)
 """
 
 from __future__ import annotations
@@ -109,6 +112,11 @@ def euler_path_length(q: np.ndarray) -> np.ndarray:
     return np.sum(np.linalg.norm(np.diff(e, axis=1), axis=-1), axis=1)
 
 
+def path_length(x: np.ndarray) -> np.ndarray:
+    """``Σ_k ‖x_{k+1} - x_k‖`` of a ``(B, T, n)`` signal: ``(B,)``."""
+    return np.sum(np.linalg.norm(np.diff(x, axis=1), axis=-1), axis=1)
+
+
 def evaluate(metric, t: np.ndarray, signals: dict[str, np.ndarray]) -> np.ndarray:
     """Evaluate one :class:`~sim_core.scenario.Metric` for every member: ``(B,)``."""
     if metric.signal not in signals:
@@ -116,6 +124,8 @@ def evaluate(metric, t: np.ndarray, signals: dict[str, np.ndarray]) -> np.ndarra
     x = signals[metric.signal]
     if metric.kind == "euler_path_length":
         return euler_path_length(x if metric.agent is None else x[:, :, metric.agent])
+    if metric.kind == "path_length":
+        return path_length(x if metric.agent is None else x[:, :, metric.agent])
     if metric.kind == "max_abs":  # largest |component| (per-axis actuator bounds)
         xx = np.abs(x if metric.agent is None else x[:, :, metric.agent])
         if metric.component is not None:

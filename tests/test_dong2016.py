@@ -24,6 +24,10 @@ def test_every_claim_is_as_declared(rows):
     assert sum(r["kind"] == "reproduces" for r in rows) >= 4
     by = {r["claim"]: r for r in rows}
     assert 200 < by["R1"]["measured"] < 400 and 250 < by["R3"]["measured"] < 400
+    assert by["R2"]["measured"] < 400
+    # comparisons with the ADF/ADT stand-ins are never reproductions
+    assert all(r["kind"] in ("modified", "known-mismatch") for r in rows if "standin" in r["metric"])
+    assert {r["claim"] for r in rows if "standin" in r["metric"]} >= {"R7-rapidity-adf", "R7-rapidity-adt", "R7-path-adf", "R7-path-adt"}
 
 
 def test_initial_values_match_the_reconstruction(scenario_doc):

@@ -47,7 +47,7 @@ class DFFParams(ComponentParams):
     boundary_layer: PosFloat = Field(default=0.01, description="Φ of sat(s/Φ); not given in the paper")
     singularity_delta: PosFloat = Field(default=1e-6, description="δ of (|e| + δ)^(α-1)")
     nominal_mass: PosFloat = Field(default=300.0, description="m_f0, kg")
-    nominal_inertia: Inertia = Field(default=[85.0, 79.0, 87.0], description="J_f0, kg·m²")
+    nominal_inertia: Inertia = Field(default=[[85.0, 0.0, 0.0], [0.0, 79.0, 0.0], [0.0, 0.0, 87.0]], description="J_f0, kg·m²")
 
 
 def bortz(e: np.ndarray, w: np.ndarray) -> np.ndarray:
@@ -90,16 +90,20 @@ class DualQuaternionFaultTolerant(Controller):
         _, _, _, _, s, s2 = self._surfaces(meas, ref)
         return {"sliding_s": s, "sliding_s_dual": s2}
 
-    def command(self, t, meas, ref, states):
-        e_xi, e_p, e_w, e_v, s, s2 = self._surfaces(meas, ref)
+    def _nominal(self, meas: dict, e_xi: np.ndarray, e_p: np.ndarray, e_w: np.ndarray,
+                 e_v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The nominal part (31): ``(Ξ_0, Ξ'_0)``, force and torque, with ``m_f0``, ``J_f0``."""
         a, dlt = self.g("alpha"), self.g("singularity_delta")
         D = self.g("c") * a * (np.abs(e_xi) + dlt) ** (a - 1.0) * bortz(e_xi, e_w)
         D2 = self.g("c_dual") * a * (np.abs(e_p) + dlt) ** (a - 1.0) * (e_v - cross(e_w, e_p))
         m0 = self.gains["nominal_mass"][:, None]
         J0 = self.gains["nominal_inertia"]
         F0, T0 = self.plant.natural_wrench(meas, m0, J0)
-        Xi = F0 + m0 * D2
-        Xi_t = T0 + np.einsum("bij,bj->bi", J0, D)
+        return F0 + m0 * D2, T0 + np.einsum("bij,bj->bi", J0, D)
+
+    def command(self, t, meas, ref, states):
+        e_xi, e_p, e_w, e_v, s, s2 = self._surfaces(meas, ref)
+        Xi, Xi_t = self._nominal(meas, e_xi, e_p, e_w, e_v)
         rho = states["rho_hat"]
         phi = self.g("boundary_layer")
         f = -Xi - (self.g("beta_dual") + rho[:, 3:]) * sat_linear(s2, 1.0, 1.0 / phi) - self.g("kappa_dual") * s2
