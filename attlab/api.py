@@ -25,17 +25,21 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable, Mapping, Sequence
 
 import numpy as np
-import pandas as pd
-import xarray as xr
 
 from attlab import catalog
-from attlab.dataset import metrics_frame, read_netcdf, to_dataset, write_netcdf
 from sim_core.batch import run_batch
 from sim_core.result import Result
 from sim_core.scenario import Scenario, ScenarioError, apply_overrides, read_document, validate, variant_document
 
 if TYPE_CHECKING:  # pragma: no cover
     import matplotlib.axes
+
+    from sim_core.simulation import Simulation
+    import pandas as pd
+    import xarray as xr
+
+# xarray and pandas (about 0.4 s to import) are loaded by the methods that return them, so
+# `attlab run` and the server's workers, which use this module for the run itself, don't pay it.
 
 
 
@@ -111,6 +115,8 @@ class RunResult:
         """The recording as a Dataset (layout in :mod:`attlab.dataset`)."""
         if self._ds is None:
             d = self.document
+            from attlab.dataset import to_dataset
+
             self._ds = to_dataset(self.raw, d.scenario, d.doc, seed=self.seed, variant=d.variant,
                                   overrides=d.overrides, source=d.source)
         return self._ds
@@ -118,10 +124,14 @@ class RunResult:
     @property
     def metrics(self) -> pd.DataFrame:
         """The metrics, one row a member (index ``member``), and each member's status."""
+        from attlab.dataset import metrics_frame
+
         return metrics_frame(self.to_xarray())
 
     def to_netcdf(self, path: str | Path) -> Path:
         """Save the Dataset as NetCDF; :func:`load` reads it back identical."""
+        from attlab.dataset import write_netcdf
+
         return write_netcdf(self.to_xarray(), path)
 
     def plot(self, signal: str | None = None, **kw: Any) -> "matplotlib.axes.Axes":
@@ -147,12 +157,36 @@ class RunResult:
 
 
 def run_document(document: Document, *, members: int = 1, seed: int | None = None,
-                 progress: Callable[[float], None] | None = None) -> RunResult:
-    """Run a resolved :class:`Document` (large batches in member chunks, as one result)."""
+                 progress: Callable[[float], None] | None = None, member_offset: int = 0,
+                 disperse: bool | None = None) -> RunResult:
+    """Run a resolved :class:`Document` (large batches in member chunks, as one result).
+
+    ``member_offset`` and ``disperse`` run members ``member_offset .. member_offset +
+    members - 1`` of a larger Monte Carlo batch (its dispersions apply when ``disperse``,
+    default ``members > 1``): each member draws from its own seeded streams, so a batch run
+    in such pieces (the lab server's chunks) gives the numbers of one run."""
     _check_run(members, seed)
     seed = document.scenario.seed if seed is None else int(seed)
-    raw = run_batch(document.doc, int(members), seed=seed, source=document.source, progress=progress)
+    if member_offset == 0 and disperse in (None, members > 1):
+        raw = run_batch(document.doc, int(members), seed=seed, source=document.source, progress=progress)
+    else:
+        from sim_core.simulation import Simulation
+
+        sim = Simulation.from_document(document.doc, members=int(members), seed=seed, source=document.source,
+                                       member_offset=int(member_offset), disperse=bool(disperse))
+        raw = sim.run(progress=progress, record=document.scenario.record)
     return RunResult(raw, document, seed)
+
+
+def simulation(scenario: str | Path | Mapping[str, Any], *, variant: str | None = None, members: int = 1,
+               seed: int | None = None, overrides: Mapping[str, Any] | None = None) -> "Simulation":
+    """A :class:`~sim_core.simulation.Simulation` of ``scenario`` to step yourself (``step(n)``,
+    ``signals_now()``, ``set_switch(path, value)``), as the live lab does."""
+    from sim_core.simulation import Simulation
+
+    _check_run(members, seed)
+    d = scenario_document(scenario, variant=variant, overrides=overrides)
+    return Simulation.from_document(d.doc, members=members, seed=seed, source=d.source)
 
 
 def run(scenario: str | Path | Mapping[str, Any], *, variant: str | None = None, members: int = 1,
@@ -168,6 +202,8 @@ def run(scenario: str | Path | Mapping[str, Any], *, variant: str | None = None,
 
 def load(path: str | Path) -> xr.Dataset:
     """A Dataset saved by :meth:`RunResult.to_netcdf` or :meth:`SweepResult.to_netcdf`."""
+    from attlab.dataset import read_netcdf
+
     return read_netcdf(path)
 
 
@@ -200,6 +236,8 @@ class SweepResult:
         for r in self.runs:
             ds = r.to_xarray()
             parts.append(ds.drop_attrs() if hasattr(ds, "drop_attrs") else ds.assign_attrs({}))
+        import xarray as xr
+
         out = xr.concat(parts, dim="point", join="outer", data_vars="all", coords="different", compat="equals",
                         combine_attrs="drop")
         out = out.assign_coords(point=("point", np.arange(len(self.points), dtype=np.int32)))
@@ -224,9 +262,13 @@ class SweepResult:
                 m.insert(j, p, [pt[p]] * len(m))
             m.insert(0, "point", i)
             frames.append(m)
+        import pandas as pd
+
         return pd.concat(frames, ignore_index=True).set_index(["point", "member"])
 
     def to_netcdf(self, path: str | Path) -> Path:
+        from attlab.dataset import write_netcdf
+
         return write_netcdf(self.to_xarray(), path)
 
     def __repr__(self) -> str:
@@ -275,6 +317,8 @@ def claims_frame(rows: list[dict[str, Any]]) -> pd.DataFrame:
     """Claim rows (as ``attlab verify --json`` prints them) as a DataFrame."""
     cols = ["scenario", "claim", "kind", "paper", "bound", "measured", "test", "holds", "status", "ok",
             "relation", "tolerance", "metric", "figure", "quote", "reason"]
+    import pandas as pd
+
     df = pd.DataFrame(rows)
     if df.empty:
         return pd.DataFrame(columns=cols)

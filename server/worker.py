@@ -29,11 +29,18 @@ def default_record(sim: Simulation) -> list[str]:
 
 
 def run_chunk(spec: dict[str, Any], progress: Callable[[float], None] | None = None) -> bytes:
+    """One chunk, run through the public API (:func:`attlab.api.run_document`)."""
+    from attlab import api
+
     doc = apply_overrides(spec["doc"], spec["point"]) if spec["point"] else spec["doc"]
-    sim = Simulation.from_document(doc, members=spec["members"], seed=spec["seed"],
-                                   member_offset=spec["member_offset"], disperse=spec["disperse"])
-    record = spec.get("record") or sim.scenario.record or default_record(sim)
-    res = sim.run(progress=progress, record=record)
+    document = api.scenario_document(doc)
+    if not (spec.get("record") or document.scenario.record):
+        probe = Simulation.from_document(doc, members=1, seed=spec["seed"])
+        document = api.scenario_document(doc, record=default_record(probe))
+    elif spec.get("record"):
+        document = api.scenario_document(doc, record=spec["record"])
+    res = api.run_document(document, members=spec["members"], seed=spec["seed"], progress=progress,
+                           member_offset=spec["member_offset"], disperse=spec["disperse"]).raw
     buf = io.BytesIO()
     arrays = {"t": res.t}
     arrays.update({f"signal__{k}": v for k, v in res.signals.items()})

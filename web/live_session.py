@@ -35,10 +35,10 @@ def _finite_list(a) -> Any:
 
 class LiveSession:
     def __init__(self, doc: dict, seed: int | None, conn=None):
-        from sim_core.simulation import Simulation
+        from attlab.api import simulation
 
         self.doc, self.seed, self.conn = doc, seed, conn
-        self.sim = Simulation.from_document(doc, members=1, seed=seed, source="live session")
+        self.sim = simulation(doc, seed=seed)
         self.lock = threading.RLock()
         self.playing = True
         self.speed = 1.0
