@@ -13,6 +13,10 @@ from pathlib import Path
 from sim_core.scenario import ScenarioError, read_document
 
 
+#: the scenario the lab opens first (the gallery's first button)
+DEFAULT_SCENARIO = "demos/spacecraft_slew"
+
+
 def scenarios_root() -> Path:
     env = os.environ.get("ATTLAB_SCENARIOS")
     return Path(env) if env else Path(__file__).resolve().parents[1] / "scenarios"

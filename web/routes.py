@@ -46,7 +46,10 @@ def gallery() -> str:
         groups.setdefault(e.id.split("/")[0], []).append(e)
     parts = [f"<!doctype html><meta charset='utf-8'><title>Attitude Lab</title>{STYLE}",
              "<header><b>Attitude Lab</b> · spacecraft and quadrotor attitude control, live · "
-             "<a style='color:#9cf' href='/docs'>REST API</a></header><main>"]
+             "<a style='color:#9cf' href='/docs'>REST API</a></header><main>",
+             f"<form method='post' action='/live/new'><input type='hidden' name='scenario' "
+             f"value='{catalog.DEFAULT_SCENARIO}'><button id='open-default' type='submit'>Start here: "
+             f"{html.escape(catalog.DEFAULT_SCENARIO)} live</button></form>"]
     for group, items in groups.items():
         parts.append(f"<h2>{html.escape(group)}</h2>")
         for e in items:
