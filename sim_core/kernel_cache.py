@@ -168,10 +168,25 @@ def _write_manifest(d: Path) -> None:
     os.replace(tmp, d / MANIFEST)
 
 
-def _drop_old_asides(d: Path) -> None:
+#: a cache of other sources (an older checkout) unused this long is removed at the next build
+UNUSED_DAYS = 30
+
+
+def _prune(d: Path) -> None:
+    """Keep the newest moved-aside folder (to look at), drop older ones, and drop the caches of
+    other sources that no process has used for :data:`UNUSED_DAYS` (their manifest's mtime is
+    touched at every start that loads them)."""
     asides = sorted(d.parent.glob(f"{d.name}.aside-*"), key=lambda p: p.stat().st_mtime)
-    for p in asides[:-1]:  # keep the newest one to look at
+    for p in asides[:-1]:
         shutil.rmtree(p, ignore_errors=True)
+    cutoff = time.time() - UNUSED_DAYS * 86400
+    for other in d.parent.iterdir():
+        m = other / MANIFEST
+        try:
+            if other != d and other.is_dir() and ".aside-" not in other.name and m.stat().st_mtime < cutoff:
+                shutil.rmtree(other, ignore_errors=True)
+        except OSError:
+            continue
 
 
 def _warm() -> None:
@@ -188,6 +203,8 @@ def kernels_ready() -> Iterator[None]:
     d = cache_dir()
     _configure_numba(d)
     if problem(d) is None:
+        with contextlib.suppress(OSError):
+            os.utime(d / MANIFEST)  # last used (see _prune)
         yield
         return
     from filelock import FileLock, Timeout
@@ -215,7 +232,7 @@ def kernels_ready() -> Iterator[None]:
         yield
         _warm()
         _write_manifest(d)
-        _drop_old_asides(d)
+        _prune(d)
         _state["built"] = True
         log.info("kernel cache %s built in %.1f s", d, time.perf_counter() - t0)
     finally:

@@ -95,9 +95,16 @@ def test_flipped_byte_in_cache_is_rebuilt(sealed_cache, tmp_path):
     raw = bytearray(victim.read_bytes())
     raw[len(raw) // 2] ^= 0xFF
     victim.write_bytes(bytes(raw))
+    # beside it, the caches of older sources: one unused for 40 days, one used yesterday
+    old, recent = d.parent / ("0" * 20), d.parent / ("1" * 20)
+    for p, days in ((old, 40), (recent, 1)):
+        p.mkdir()
+        (p / "MANIFEST.json").write_text("{}")
+        os.utime(p / "MANIFEST.json", (time.time() - days * 86400,) * 2)
     r = _finish(_start(PEER, _env(tmp_path / "home")), "run on a corrupted cache")
     _assert_peer(r["summary"], "run on a corrupted cache")
     assert "differs from its manifest" in r["stderr"] and "moved aside" in r["stderr"]
+    assert not old.exists() and recent.exists()  # the rebuild pruned what nobody used for 30 days
     assert _finish(_start(PEER, _env(tmp_path / "home")), "next run")["stderr"].count("moved aside") == 0
 
 
