@@ -1,7 +1,8 @@
 """The bundled scenarios: every YAML file under the scenarios folder, by id.
 
 A scenario's id is its path below the folder without ``.yaml`` (``demos/spacecraft_slew``);
-the folder is ``$ATTLAB_SCENARIOS`` or the ``scenarios/`` folder of this checkout.
+the folder is ``$ATTLAB_SCENARIOS``, the ``scenarios/`` folder of this checkout, or the copy
+an installed package keeps under its environment's ``share/attitude-lab/scenarios``.
 """
 
 from __future__ import annotations
@@ -18,8 +19,17 @@ DEFAULT_SCENARIO = "demos/spacecraft_slew"
 
 
 def scenarios_root() -> Path:
+    """``$ATTLAB_SCENARIOS``, the checkout's ``scenarios/``, or for an installed copy the one
+    pip put under the environment's ``share/attitude-lab/scenarios``."""
     env = os.environ.get("ATTLAB_SCENARIOS")
-    return Path(env) if env else Path(__file__).resolve().parents[1] / "scenarios"
+    if env:
+        return Path(env)
+    checkout = Path(__file__).resolve().parents[1] / "scenarios"
+    if checkout.is_dir():
+        return checkout
+    import sys
+
+    return Path(sys.prefix) / "share" / "attitude-lab" / "scenarios"
 
 
 @dataclass
