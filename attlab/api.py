@@ -146,11 +146,16 @@ class RunResult:
 
         return plot_metric(self.metrics, metric, **kw)
 
-    def replay(self, **kw: Any) -> Any:
-        """The run in 3-D, embedded in a Jupyter cell (see :func:`attlab.replay.replay`)."""
-        from attlab.replay import replay
+    def replay(self, *, member: int = 0, max_frames: int = 300, speed: float = 1.0, height: int = 420) -> Any:
+        """Member ``member`` in 3-D in the live lab's scene for its plant kind, embedded in a
+        Jupyter cell (see :func:`attlab.replay.lab_replay_html`)."""
+        from attlab.replay import _embed, lab_replay_html
 
-        return replay(self.to_xarray(), **kw)
+        if not 0 <= member < self.members:
+            raise ValueError(f"member: expected 0 to {self.members - 1}, got {member}")
+        page = lab_replay_html(self.document.doc, seed=self.seed, member=member, disperse=self.members > 1,
+                               max_frames=max_frames, speed=speed)
+        return _embed(page, height)
 
     def __repr__(self) -> str:
         return f"<RunResult {self.name!r}: {self.members} member(s), {len(self.raw.t)} samples, {self.status}>"

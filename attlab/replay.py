@@ -1,9 +1,13 @@
 """A run in 3-D inside a Jupyter cell.
 
-The bodies' attitudes (and, for the relative-pose plant, the chaser's position) are played
-back in a Viser scene recorded with Viser's scene serializer and embedded as a standalone
-HTML page (Viser's own client, no server left running): a box per spacecraft or quadrotor
-with its body axes, one member of the run, at most ``max_frames`` frames."""
+:func:`lab_replay_html` (what :meth:`attlab.api.RunResult.replay` shows) replays one member
+in the lab's own scene for its plant kind (``web/scenes``: the spacecraft with its wheels and
+reference ghost, the formation, the chaser and target, the quadrotor with its rotors, faulty
+actuators in red), exactly as a live session draws it: the member is run again from its
+scenario, seed and member index, which reproduces it exactly, and each frame is recorded
+with Viser's scene serializer. :func:`replay_html` plays back a recorded Dataset (a run loaded
+from NetCDF, say) with a box per body and its axes. Either page is standalone HTML (Viser's
+own client, no server left running), embedded in an iframe; at most ``max_frames`` frames."""
 
 from __future__ import annotations
 
@@ -11,10 +15,13 @@ import contextlib
 import html
 import io
 import socket
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import xarray as xr
+
+if TYPE_CHECKING:  # pragma: no cover
+    from sim_core.simulation import Simulation
 
 
 def _free_port() -> int:
@@ -72,11 +79,52 @@ def replay_html(ds: xr.Dataset, *, member: int = 0, max_frames: int = 300, speed
             server.stop()
 
 
-def replay(ds: xr.Dataset, *, member: int = 0, max_frames: int = 300, speed: float = 1.0, height: int = 420) -> Any:
-    """The replay as an ``IPython.display.HTML`` (an iframe holding :func:`replay_html`);
-    displayed by Jupyter when it is a cell's value."""
+def replay_simulation(doc: dict, *, seed: int, member: int = 0, disperse: bool = False) -> "Simulation":
+    """Member ``member`` of a run of ``doc`` alone: each member draws from its own seeded
+    streams, so this one-member simulation steps through exactly that member's run."""
+    from sim_core.simulation import Simulation
+
+    return Simulation.from_document(doc, members=1, seed=seed, member_offset=member, disperse=disperse, source="replay")
+
+
+def lab_replay_html(doc: dict, *, seed: int, member: int = 0, disperse: bool = False, max_frames: int = 300,
+                    speed: float = 1.0, dark_mode: bool = False) -> str:
+    """The standalone HTML page of member ``member`` of a run of ``doc`` (``disperse``: a
+    Monte Carlo member) replayed in the live lab's scene for its plant kind."""
+    import viser
+
+    from web.scenes import scene_for
+
+    sim = replay_simulation(doc, seed=seed, member=member, disperse=disperse)
+    per = max(1, -(-sim.n_steps // max(1, max_frames - 1)))  # steps between frames
+    with contextlib.redirect_stdout(io.StringIO()):
+        server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    try:
+        scene = scene_for(sim)(server, sim)
+        scene.build()
+        scene.update(sim.signals_now(), 0.0)
+        rec = server.get_scene_serializer()
+        while sim.k < sim.n_steps:
+            n = min(per, sim.n_steps - sim.k)
+            sim.step(n)
+            scene.update(sim.signals_now(), n * sim.h)
+            rec.insert_sleep(n * sim.h / speed)
+        return rec.as_html(dark_mode=dark_mode)
+    finally:
+        with contextlib.redirect_stdout(io.StringIO()):
+            server.stop()
+
+
+def _embed(page: str, height: int) -> Any:
     from IPython.display import HTML
 
-    page = replay_html(ds, member=member, max_frames=max_frames, speed=speed)
     return HTML(f'<div><iframe srcdoc="{html.escape(page, quote=True)}" width="100%" height="{height}" '
                 'style="border:1px solid #ddd"></iframe></div>')
+
+
+def replay(ds: xr.Dataset, *, member: int = 0, max_frames: int = 300, speed: float = 1.0, height: int = 420) -> Any:
+    """A recorded Dataset's replay as an ``IPython.display.HTML`` (an iframe holding
+    :func:`replay_html`); displayed by Jupyter when it is a cell's value."""
+    page = replay_html(ds, member=member, max_frames=max_frames, speed=speed)
+    return _embed(page, height)
+

@@ -141,3 +141,23 @@ def test_verify_returns_the_claims_as_a_frame(tmp_path, scenario_doc):
     assert bool(df.loc[0, "holds"]) and df.loc[0, "status"] == "holds"
     assert not bool(df.loc[1, "holds"]) and df.loc[1, "status"] == "FAILED"
     assert {"paper", "test", "kind", "quote"} <= set(df.columns)
+
+
+def test_replay_shows_the_member_in_the_lab_scene_of_its_plant():
+    """The replay re-runs the chosen Monte Carlo member alone and draws it with the live lab's
+    scene: the member it steps through ends where the batch's member ended."""
+    import numpy as np
+
+    from attlab.replay import lab_replay_html, replay_simulation
+    from web.scenes import scene_for
+
+    res = attlab.run("demos/spacecraft_slew", members=3, seed=5, overrides={"integrator.duration": 3.0})
+    sim = replay_simulation(res.document.doc, seed=res.seed, member=2, disperse=True)
+    sim.step(sim.n_steps)
+    np.testing.assert_array_equal(sim.signals_now()["q"][0], res.raw.final("q")[2])
+    assert not np.array_equal(res.raw.final("q")[1], res.raw.final("q")[2])  # the members differ
+    assert scene_for(sim).__name__ == "SpacecraftScene"
+    page = lab_replay_html(res.document.doc, seed=res.seed, member=2, disperse=True, max_frames=10)
+    assert "__VISER_EMBED_DATA__" in page
+    html = res.replay(member=2, max_frames=10).data
+    assert html.startswith("<div><iframe srcdoc=")
