@@ -356,7 +356,7 @@ def test_errors_and_state_leak_no_internals(lab_server, tmp_path):
     from tests.conftest import SCENARIOS
 
     doc = read_document(SCENARIOS / f"{PEER}.yaml")
-    p = mp.get_context("fork").Process(target=process_entry, args=({"doc": doc, "point": {}, "members": 1, "seed": 1,
+    p = mp.get_context("spawn").Process(target=process_entry, args=({"doc": doc, "point": {}, "members": 1, "seed": 1,
                                                                     "member_offset": "zero", "disperse": False},
                                                                    str(tmp_path / "out.npz"), child))
     p.start()
