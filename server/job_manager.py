@@ -26,7 +26,7 @@ import numpy as np
 
 from server.config import ServerConfig
 from server.job_request import ResolvedJob
-from server.storage import TERMINAL, Storage, sha256_file
+from server.storage import TERMINAL, Storage, npz_header, sha256_file
 
 
 @dataclass
@@ -312,11 +312,11 @@ def stream_concatenate(out: Path, parts: list[Path], keys: list[str], extra: dic
                 np.lib.format.write_array(fh, np.asarray(arr), allow_pickle=False)
         for k in keys:
             shapes, dtype = [], None
-            for p in parts:
-                with np.load(p, mmap_mode=None) as z:
-                    a = z[k]
-                    shapes.append(a.shape)
-                    dtype = a.dtype if dtype is None else np.result_type(dtype, a.dtype)
+            for p in parts:  # the headers first: the merged shape and dtype, no data read
+                with np.load(p) as z:
+                    shape_k, dtype_k = npz_header(z, k)
+                shapes.append(shape_k)
+                dtype = dtype_k if dtype is None else np.result_type(dtype, dtype_k)
             shape = (sum(s[0] for s in shapes),) + tuple(shapes[0][1:])
             with zf.open(f"{k}.npy", "w", force_zip64=True) as fh:
                 np.lib.format.write_array_header_2_0(fh, {"descr": np.lib.format.dtype_to_descr(np.dtype(dtype)),

@@ -12,6 +12,7 @@ from pydantic import ValidationError
 
 from attlab import catalog
 from server.config import Limits
+from sim_core.batch import check_record_size
 from sim_core.scenario import (
     Scenario,
     ScenarioError,
@@ -118,14 +119,11 @@ def resolve(req, limits: Limits) -> ResolvedJob:
     except (ValueError, TypeError, KeyError, IndexError, ScenarioError) as e:  # valid fields, but no simulation
         raise RequestError(422, [{"path": "scenario", "message": f"cannot be built: {e}"}]) from None
     validate_events(doc, seed)
-    total = per_member * req.members * len(points)
-    if total > limits.max_record_bytes:
+    try:
+        check_record_size(per_member, req.members * len(points), samples, int(limits.max_record_bytes))
+    except ScenarioError as e:
         which = "record" if req.record else "scenario.integrator.record_every"
-        raise RequestError(422, [{"path": which, "message":
-                                  f"the recording would take {total / 1e9:.3g} GB ({req.members * len(points)} members × "
-                                  f"{samples} samples × {per_member // max(samples, 1)} bytes); at most "
-                                  f"{limits.max_record_bytes / 1e9:.3g} GB: record fewer signals (record) or every "
-                                  "n-th step (integrator.record_every)"}])
+        raise RequestError(422, [{"path": which, "message": str(e)}]) from None
     return ResolvedJob(doc=doc, points=points, scenario=sc, members=req.members, seed=seed,
                        record_bytes_per_member=per_member)
 

@@ -15,6 +15,8 @@ import time
 from pathlib import Path
 from typing import Any, Iterable
 
+import numpy as np
+
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS jobs (
     id TEXT PRIMARY KEY,
@@ -61,6 +63,16 @@ def sha256_file(path: Path) -> str:
     return h.hexdigest()
 
 
+def npz_header(z, key: str) -> tuple[tuple[int, ...], np.dtype]:
+    """Shape and dtype of array ``key`` of an open NPZ file (numpy's lazy ``NpzFile``), read
+    from its ``.npy`` header without reading its data."""
+    fmt = np.lib.format
+    with z.zip.open(f"{key}.npy") as fh:
+        version = fmt.read_magic(fh)
+        shape, _, dtype = (fmt.read_array_header_1_0 if version == (1, 0) else fmt.read_array_header_2_0)(fh)
+    return shape, dtype
+
+
 class CorruptResult(Exception):
     """A stored result whose bytes no longer match the SHA-256 recorded when it was written."""
 
@@ -105,7 +117,6 @@ class Storage:
         """The job's ``result.npz`` (numpy's lazy NPZ reader), after checking its SHA-256
         against the one recorded when it was written; the check is redone whenever the file's
         modification time or size changes. A mismatch raises :class:`CorruptResult`."""
-        import numpy as np
 
         path = self.job_dir(job_id) / "result.npz"
         try:

@@ -34,11 +34,10 @@ def run_chunk(spec: dict[str, Any], progress: Callable[[float], None] | None = N
 
     doc = apply_overrides(spec["doc"], spec["point"]) if spec["point"] else spec["doc"]
     document = api.scenario_document(doc)
-    if not (spec.get("record") or document.scenario.record):
-        probe = Simulation.from_document(doc, members=1, seed=spec["seed"])
-        document = api.scenario_document(doc, record=default_record(probe))
-    elif spec.get("record"):
-        document = api.scenario_document(doc, record=spec["record"])
+    record = (spec.get("record") or document.scenario.record
+              or default_record(Simulation.from_document(doc, members=1, seed=spec["seed"])))
+    if record != document.scenario.record:
+        document = api.scenario_document(doc, record=record)
     res = api.run_document(document, members=spec["members"], seed=spec["seed"], progress=progress,
                            member_offset=spec["member_offset"], disperse=spec["disperse"]).raw
     buf = io.BytesIO()

@@ -48,7 +48,7 @@ _SOURCE_ROOT = Path(__file__).resolve().parent
 #: seconds a process waits for another one's compilation before giving up
 LOCK_TIMEOUT = 900.0
 
-_state: dict[str, object] = {"dir": None, "built": False}
+_state: dict[str, object] = {"dir": None}
 
 
 def user_cache_root() -> Path:
@@ -220,11 +220,7 @@ def kernels_ready() -> Iterator[None]:
         if why is None:  # another process built it while this one waited
             yield
             return
-        if why.startswith("no manifest (never built"):
-            if d.exists() and any(d.iterdir()):
-                _move_aside(d, "interrupted build (files without a manifest)")
-        else:
-            _move_aside(d, why)
+        _move_aside(d, why)  # (nothing to move on a first build)
         d.mkdir(parents=True, exist_ok=True)
         if sys.stderr.isatty():
             print("compiling the lab's kernels (first start on this machine, about 15 s)...", file=sys.stderr, flush=True)
@@ -233,7 +229,6 @@ def kernels_ready() -> Iterator[None]:
         _warm()
         _write_manifest(d)
         _prune(d)
-        _state["built"] = True
         log.info("kernel cache %s built in %.1f s", d, time.perf_counter() - t0)
     finally:
         lock.release()

@@ -119,7 +119,7 @@ def test_mismatched_index_and_data_files_are_rebuilt(sealed_cache, tmp_path):
     (d / "MANIFEST.json").unlink()  # and no manifest to go by: it must not be trusted either
     r = _finish(_start(PEER, _env(tmp_path / "home")), "run on a swapped cache")
     _assert_peer(r["summary"], "run on a swapped cache")
-    assert "interrupted build" in r["stderr"]
+    assert "build was interrupted" in r["stderr"] and "moved aside" in r["stderr"]
 
 
 def test_foreign_cache_file_is_rebuilt(sealed_cache, tmp_path):

@@ -15,7 +15,7 @@ from fastapi.responses import JSONResponse, Response, StreamingResponse
 from server.job_request import RequestError, resolve
 from server.models import ErrorResponse, JobAccepted, JobInfo, JobRequest
 from server.origin import origin_allowed
-from server.storage import TERMINAL
+from server.storage import TERMINAL, npz_header
 
 router = APIRouter(prefix="/api/jobs", tags=["jobs"])
 
@@ -140,7 +140,7 @@ def _select(request: Request, job_id: str, members: Optional[str], signals: Opti
     else:
         idx = list(range(n))
     # what the answer would weigh, from the arrays' headers, before any data is read
-    per_member = sum(int(np.prod(_shape(z, f"signal__{s}")[1:], dtype=np.int64)) for s in chosen)
+    per_member = sum(int(np.prod(npz_header(z, f"signal__{s}")[0][1:], dtype=np.int64)) for s in chosen)
     size = per_member * len(idx) * _BYTES_PER_VALUE[fmt]
     limit = request.app.state.config.limits.max_response_bytes
     if size > limit:
@@ -148,15 +148,6 @@ def _select(request: Request, job_id: str, members: Optional[str], signals: Opti
                                   f"the response would be about {size / 1e6:.3g} MB ({len(idx)} members × {per_member} values "
                                   f"as {fmt}); at most {limit / 1e6:.3g} MB: ask for fewer members or signals"}])
     return z, chosen, idx
-
-
-def _shape(z, key: str) -> tuple[int, ...]:
-    """An NPZ array's shape from its header, without reading its data."""
-    fmt = np.lib.format
-    with z.zip.open(f"{key}.npy") as fh:
-        version = fmt.read_magic(fh)
-        shape, _, _ = (fmt.read_array_header_1_0 if version == (1, 0) else fmt.read_array_header_2_0)(fh)
-    return shape
 
 
 @router.get("/{job_id}/result", responses={404: {"model": ErrorResponse}, 409: {"model": ErrorResponse}})
