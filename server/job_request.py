@@ -48,13 +48,13 @@ def _probe(doc: dict, seed: int | None, disperse: bool = False):
     return Simulation.from_document(doc, members=1, seed=seed, source="request", disperse=disperse)
 
 
-def validate_events(doc: dict, seed: int | None, prefix: str = "scenario.events", sim=None) -> None:
+def validate_events(doc: dict, seed: int | None, prefix: str = "scenario.events") -> None:
     """Every event of the timeline names a switch of this scenario and a value it takes:
     applied in order to a one-member build of it; the first that fails is a 422 naming it."""
     events = doc.get("events") or []
     if not events:
         return
-    sim = sim or _probe(doc, seed)
+    sim = _probe(doc, seed)
     for idx, ev in sorted(enumerate(events), key=lambda ie: ie[1].get("t", 0.0)):
         try:
             sim.set_switch(str(ev["path"]), ev.get("value"))
