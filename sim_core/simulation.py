@@ -563,10 +563,10 @@ class Simulation:
                 self.k += 1
                 self.t = self.k * self.h
             elif (m := self._compiled_segment(min(self.n_steps - self.k, self._record_block() * self.record_every))) > 0:
-                steps, X, U = compiled_loop.advance(self, m, record=True)
+                steps, rec_aux = compiled_loop.advance(self, m, record=True)
                 if len(steps):
                     with np.errstate(all="ignore"):
-                        sig = self.signals_now(self._recorded_aux(X, U), only=set(names) if names else None)
+                        sig = self.signals_now(rec_aux, only=set(names) if names else None)
                     rec_t = steps * self.h
                 else:
                     sig = None
@@ -617,17 +617,6 @@ class Simulation:
 
     def _record_block(self) -> int:
         return max(8, min(512, _RECORD_BLOCK // self.B))
-
-    def _recorded_aux(self, X: np.ndarray, U: np.ndarray) -> dict[str, Any]:
-        """The stage-1 signals of compiled recordings: states ``X`` (B, R, n_x) and commands
-        ``U`` (B, R, 3) on a time axis after the member axis (a covered scenario has no
-        observer, sensor model, lag, active fault or disturbance, so the rest follows)."""
-        plant_s = self._split(X)[0]
-        truth = self.plant.truth(plant_s)
-        demand = self.chain.channels(U)
-        return {"truth": truth, "meas": dict(truth), "est": {}, "command": U, "delivered": demand,
-                "before_faults": demand, "u_plant": self.chain.to_plant(demand),
-                "disturbance": np.zeros(X.shape[:2] + self.plant.disturbance_shape), "controller_states": {}}
 
     def _step_once_keep_t(self):
         """One step; returns the stage-1 signals at the step's start time when that time is
