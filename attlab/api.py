@@ -163,23 +163,36 @@ class RunResult:
 
 def run_document(document: Document, *, members: int = 1, seed: int | None = None,
                  progress: Callable[[float], None] | None = None, member_offset: int = 0,
-                 disperse: bool | None = None) -> RunResult:
+                 disperse: bool | None = None, record_every: int | str | None = "auto") -> RunResult:
     """Run a resolved :class:`Document` (large batches in member chunks, as one result).
 
     ``member_offset`` and ``disperse`` run members ``member_offset .. member_offset +
     members - 1`` of a larger Monte Carlo batch (its dispersions apply when ``disperse``,
     default ``members > 1``): each member draws from its own seeded streams, so a batch run
-    in such pieces (the lab server's chunks) gives the numbers of one run."""
+    in such pieces (the lab server's chunks) gives the numbers of one run.
+
+    ``record_every``: keep every n-th step of the recording (rounded up to a multiple of the
+    scenario's ``integrator.record_every``, at which the metrics sample whatever is kept);
+    ``None`` keeps the scenario's stride; ``"auto"`` (default) keeps it for a single run and
+    at most about 1,000 samples a member for a Monte Carlo batch."""
+    from sim_core.batch import default_record_every
+    from sim_core.simulation import Simulation
+
     _check_run(members, seed)
     seed = document.scenario.seed if seed is None else int(seed)
+    if record_every == "auto":
+        probe = Simulation.from_document(document.doc, members=1, seed=seed, source=document.source, disperse=False)
+        record_every = default_record_every(probe, int(members))
+    elif record_every is not None and (isinstance(record_every, bool) or not isinstance(record_every, int)
+                                       or record_every < 1):
+        raise ScenarioError(f"record_every: expected a whole number >= 1, 'auto' or None, got {record_every!r}")
     if member_offset == 0 and disperse in (None, members > 1):
-        raw = run_batch(document.doc, int(members), seed=seed, source=document.source, progress=progress)
+        raw = run_batch(document.doc, int(members), seed=seed, source=document.source, progress=progress,
+                        record_every=record_every)
     else:
-        from sim_core.simulation import Simulation
-
         sim = Simulation.from_document(document.doc, members=int(members), seed=seed, source=document.source,
                                        member_offset=int(member_offset), disperse=bool(disperse))
-        raw = sim.run(progress=progress, record=document.scenario.record)
+        raw = sim.run(progress=progress, record=document.scenario.record, record_every=record_every)
     return RunResult(raw, document, seed)
 
 
@@ -196,13 +209,15 @@ def simulation(scenario: str | Path | Mapping[str, Any], *, variant: str | None 
 
 def run(scenario: str | Path | Mapping[str, Any], *, variant: str | None = None, members: int = 1,
         seed: int | None = None, overrides: Mapping[str, Any] | None = None, record: Sequence[str] | None = None,
-        progress: Callable[[float], None] | None = None) -> RunResult:
+        progress: Callable[[float], None] | None = None, record_every: int | str | None = "auto") -> RunResult:
     """Run ``scenario`` (a bundled id, a YAML path or a document) with ``members`` Monte Carlo
     members (the scenario's dispersions apply when ``members > 1``) and the given seed
-    (default: the scenario's). ``progress`` is called with the fraction done."""
+    (default: the scenario's). ``progress`` is called with the fraction done. The metrics
+    sample at the scenario's rate whatever is kept; ``record_every`` chooses what the
+    recording keeps (:func:`run_document`)."""
     _check_run(members, seed)
     doc = scenario_document(scenario, variant=variant, overrides=overrides, record=record)
-    return run_document(doc, members=members, seed=seed, progress=progress)
+    return run_document(doc, members=members, seed=seed, progress=progress, record_every=record_every)
 
 
 def load(path: str | Path) -> xr.Dataset:

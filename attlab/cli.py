@@ -66,6 +66,10 @@ class _LazyProgress:
             self.bar.stop()
 
 
+#: a recording stride past any run's length: the run keeps its first and final samples only
+_FINAL_ONLY = 2**62
+
+
 def _cmd_run(args) -> int:
     from sim_core.scenario import ScenarioError, parse_override
 
@@ -79,6 +83,8 @@ def _cmd_run(args) -> int:
             raise ScenarioError(f"--members: expected a whole number >= 1, got {args.members}")
         if args.seed is not None and not 0 <= args.seed < 2**63:
             raise ScenarioError(f"--seed: expected a whole number from 0 to 2**63 - 1, got {args.seed}")
+        if args.record_every is not None and args.record_every < 1:
+            raise ScenarioError(f"--record-every: expected a whole number >= 1, got {args.record_every}")
         if args.out:
             _check_out_dir(Path(args.out))
         name = document.scenario.name
@@ -87,7 +93,8 @@ def _cmd_run(args) -> int:
         return 2
     prog = _LazyProgress(name, enabled=sys.stderr.isatty() or not args.json)
     try:  # large batches run in member chunks (sim_core/batch.py), merged into one result
-        result = run_document(document, members=args.members, seed=args.seed, progress=prog)
+        keep = (args.record_every or "auto") if args.out else _FINAL_ONLY
+        result = run_document(document, members=args.members, seed=args.seed, progress=prog, record_every=keep)
     except ScenarioError as e:
         prog.close()
         print(f"error: {e}", file=sys.stderr)
@@ -313,6 +320,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--seed", type=int, default=None)
     r.add_argument("--out", default=None, help="write signals.csv, signals.npz and summary.json here")
     r.add_argument("--json", action="store_true", help="print the summary as JSON")
+    r.add_argument("--record-every", type=int, default=None, metavar="N",
+                   help="with --out: keep every N-th step (default: the scenario's stride for one member, "
+                        "about 1,000 samples a member for a Monte Carlo run); the metrics sample at the "
+                        "scenario's rate whatever is kept, and without --out only the final state is kept")
     _add_cache_dir(r)
     r.set_defaults(func=_cmd_run)
     sub.add_parser("schema", help="print the scenario JSON Schema").set_defaults(func=_cmd_schema)

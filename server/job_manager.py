@@ -292,6 +292,10 @@ class JobManager:
         os.replace(tmp, d / "result.npz")
         signals = sorted(k[len("signal__"):] for k in keys if k.startswith("signal__"))
         summary = build_summary(job_id, metas[0]["scenario"], t, signals, metrics, members, point_of, spec)
+        slow = [m["not_compiled"] for m in metas if m.get("not_compiled")]
+        summary["compiled"] = all(m.get("compiled") for m in metas)  # which path every chunk ran
+        if slow:
+            summary["not_compiled"] = slow[0]
         (d / "summary.tmp.json").write_text(json.dumps(summary))
         os.replace(d / "summary.tmp.json", d / "summary.json")
         for p in paths:

@@ -39,13 +39,15 @@ def run_chunk(spec: dict[str, Any], progress: Callable[[float], None] | None = N
     if record != document.scenario.record:
         document = api.scenario_document(doc, record=record)
     res = api.run_document(document, members=spec["members"], seed=spec["seed"], progress=progress,
-                           member_offset=spec["member_offset"], disperse=spec["disperse"]).raw
+                           member_offset=spec["member_offset"], disperse=spec["disperse"],
+                           record_every=spec.get("record_every")).raw
     buf = io.BytesIO()
     arrays = {"t": res.t}
     arrays.update({f"signal__{k}": v for k, v in res.signals.items()})
     arrays.update({f"metric__{k}": v for k, v in res.metrics.items()})
     meta = {"members": [m.__dict__ for m in res.members], "events": [list(e) for e in res.events],
-            "scenario": res.scenario, "steps": res.steps, "wall_time": res.wall_time}
+            "scenario": res.scenario, "steps": res.steps, "wall_time": res.wall_time,
+            "compiled": res.info.get("compiled"), "not_compiled": res.info.get("not_compiled")}
     arrays["meta"] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
     np.savez(buf, **arrays)
     return buf.getvalue()

@@ -21,20 +21,36 @@ from sim_core.scenario import ScenarioError
 from sim_core.simulation import Simulation
 
 CHUNK_MEMBERS = 10_000
+#: the samples a member of a Monte Carlo run keeps by default (the metrics sample at their own rate)
+MC_SAMPLES = 1_000
 MAX_RECORD_BYTES = 2 * 1024**3  # the recording of one chunk
 MAX_RESULT_BYTES = 4 * 1024**3  # the recording of a whole run (attlab run keeps it in memory)
 
 
-def record_bytes_per_member(sim: Simulation, names: list[str] | None = None) -> int:
+def default_record_every(sim: Simulation, members: int) -> int | None:
+    """The recording stride a run keeps unless told: the scenario's for a single run; for a
+    Monte Carlo batch, at most about :data:`MC_SAMPLES` samples a member."""
+    if members <= 1:
+        return None
+    return max(sim.record_every, -(-sim.n_steps // MC_SAMPLES))
+
+
+def kept_every(sim: Simulation, record_every: int | None) -> int:
+    """The stride :meth:`Simulation.run` keeps for ``record_every`` (a multiple of the metrics')."""
+    every = sim.record_every
+    return every if record_every is None else every * max(1, -(-int(record_every) // every))
+
+
+def record_bytes_per_member(sim: Simulation, names: list[str] | None = None, record_every: int | None = None) -> int:
     """Bytes the recording of one member of a run like ``sim`` takes: float64 samples of the
     recorded signals (``names``; default the scenario's ``record``, else every signal, as
-    :meth:`Simulation.run` records), every ``record_every``-th step."""
+    :meth:`Simulation.run` records), every ``record_every``-th step (default the scenario's)."""
     names = names if names is not None else sim.scenario.record
     sig = sim.signals_now()
     keep = set(n for n in (names if names is not None else sig) if n in sig)
     keep |= {m.signal for m in sim.scenario.metrics if m.signal in sig}
     per_sample = sum(int(np.prod(sig[n].shape[1:], dtype=int)) for n in keep) * 8
-    samples = sim.n_steps // sim.record_every + 2
+    samples = sim.n_steps // kept_every(sim, record_every) + 2
     return max(1, per_sample * samples)
 
 
@@ -57,24 +73,30 @@ def chunk_size(sim: Simulation, members: int, chunk_members: int | None = None,
 
 
 def run_batch(doc: dict, members: int, seed: int | None = None, source: str = "scenario",
-              chunk_members: int | None = None, progress: Callable[[float], None] | None = None) -> Result:
-    """Members ``0 .. members-1`` of ``doc``, chunked; the same result as one batch. A
-    recording past :data:`MAX_RESULT_BYTES` is refused (:class:`ScenarioError`) first."""
+              chunk_members: int | None = None, progress: Callable[[float], None] | None = None,
+              record_every: int | None = None) -> Result:
+    """Members ``0 .. members-1`` of ``doc``, chunked; the same result as one batch, keeping
+    every ``record_every``-th step (default the scenario's stride; see
+    :func:`default_record_every` for what a user's Monte Carlo run keeps). A recording past
+    :data:`MAX_RESULT_BYTES` is refused (:class:`ScenarioError`) first."""
     probe = Simulation.from_document(doc, members=1, seed=seed, source=source, disperse=members > 1)
-    per_member = record_bytes_per_member(probe)
-    check_record_size(per_member, members, probe.n_steps // probe.record_every + 2)
+    per_member = record_bytes_per_member(probe, record_every=record_every)
+    check_record_size(per_member, members, probe.n_steps // kept_every(probe, record_every) + 2)
     if members == 1:
-        return Simulation.from_document(doc, members=1, seed=seed, source=source).run(progress=progress)
+        return Simulation.from_document(doc, members=1, seed=seed, source=source).run(
+            progress=progress, record_every=record_every)
     size = chunk_size(probe, members, chunk_members, per_member=per_member)
     if size >= members:
-        return Simulation.from_document(doc, members=members, seed=seed, source=source).run(progress=progress)
+        return Simulation.from_document(doc, members=members, seed=seed, source=source).run(
+            progress=progress, record_every=record_every)
     t0 = time.perf_counter()
     parts: list[Result] = []
     for start in range(0, members, size):
         n = min(size, members - start)
         sim = Simulation.from_document(doc, members=n, seed=seed, member_offset=start, source=source, disperse=True)
         done = start / members
-        parts.append(sim.run(progress=None if progress is None else (lambda f, d=done, w=n / members: progress(d + f * w))))
+        parts.append(sim.run(progress=None if progress is None else (lambda f, d=done, w=n / members: progress(d + f * w)),
+                             record_every=record_every))
     merged = Result.concatenate(parts)  # wall_time: the chunks' runs; info: with their set-up
     merged.info["wall_with_setup"] = time.perf_counter() - t0
     merged.info["chunks"] = len(parts)

@@ -41,7 +41,24 @@ def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, dict] 
     return LOOPS[sim.plant.kind].advance(sim, n, record)
 
 
+def metrics_in_loop(sim: "Simulation", stream) -> bool:
+    """Whether the loop that runs ``sim`` takes every metric's samples itself (a loop module's
+    optional ``metrics_in_loop``; otherwise the run feeds its recorded blocks to ``stream``)."""
+    loop = loop_for(sim)
+    hook = getattr(loop, "metrics_in_loop", None)
+    return bool(hook is not None and hook(sim, stream))
+
+
+def advance_with_metrics(sim: "Simulation", n: int, keep_every: int, stream) -> tuple[np.ndarray, dict]:
+    """Run ``n`` covered steps, sampling the metrics into ``stream`` in the loop and keeping
+    every ``keep_every``-th step's stage-1 signals."""
+    return LOOPS[sim.plant.kind].advance_with_metrics(sim, n, keep_every, stream)
+
+
 def warm() -> None:
     """Compile (or load) every loop's kernels (called under the kernel cache's lock)."""
+    from sim_core import streaming_metrics
+
+    streaming_metrics.warm()
     for loop in LOOPS.values():
         loop.warm()

@@ -50,6 +50,7 @@ class Result:
             member_offset=first.member_offset,
             wall_time=sum(p.wall_time for p in parts),
             steps=first.steps,
+            info=_merged_path(parts),
         )
 
     def final(self, name: str) -> np.ndarray:
@@ -94,12 +95,23 @@ class Result:
             "t_final": float(self.t[-1]) if len(self.t) else 0.0,
             "steps": self.steps,
             "wall_time": self.wall_time,
+            "compiled": self.info.get("compiled"),
+            **({"not_compiled": self.info["not_compiled"]} if self.info.get("not_compiled") else {}),
             "final": final,
             "metrics": metrics,
             "statistics": stats if not single else None,
             "member_status": [m.__dict__ for m in self.members],
             "events": [{"t": t, "path": p, "value": v} for t, p, v in self.events],
         }
+
+
+def _merged_path(parts: list["Result"]) -> dict[str, Any]:
+    """Which path the chunks ran: compiled only if every chunk was."""
+    reasons = [p.info["not_compiled"] for p in parts if p.info.get("not_compiled")]
+    out: dict[str, Any] = {"compiled": all(p.info.get("compiled", False) for p in parts)}
+    if reasons:
+        out["not_compiled"] = reasons[0]
+    return out
 
 
 def _none_nan(v):

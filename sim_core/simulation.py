@@ -31,7 +31,7 @@ from sim_core.disturbances.time_functions import Disturbance
 from sim_core.integrators.reference import solve_ivp_step
 from sim_core.integrators.rk4 import rk4_step
 from sim_core.math import euler321_from_quat, quat_angle, quat_error, quat_from_euler321
-from sim_core.metrics import evaluate
+from sim_core.streaming_metrics import MetricStream
 from sim_core.registry import component
 from sim_core.result import MemberStatus, Result
 from sim_core.scenario import Scenario, ScenarioError, member_documents, validate
@@ -62,6 +62,8 @@ class Simulation:
         #: hand covered segments to the compiled closed loop (:mod:`sim_core.compiled_loop`);
         #: False steps every step in Python through the same kernels (for comparisons)
         self.compiled = compiled
+        #: steps the last run stepped in Python, and why (None: every step ran compiled)
+        self.python_steps, self.python_reason = 0, None
         self.seed = scenario.seed if seed is None else int(seed)
         scs = member_scenarios if member_scenarios is not None else [scenario] * members
         self.B = len(scs)
@@ -294,10 +296,15 @@ class Simulation:
 
     def _compiled_segment(self, limit: int) -> int:
         """How many of the next ``limit`` steps may run compiled now (0: step in Python)."""
-        if not self.compiled or self.frozen.all():
+        if not self.compiled:
+            self.python_reason = "compiled=False"
+            return 0
+        if self.frozen.all():
             return 0
         self._apply_due_events()
-        if compiled_loop.not_covered(self) is not None:
+        why = compiled_loop.not_covered(self)
+        if why is not None:
+            self.python_reason = why
             return 0
         return min(limit, self._steps_before_next_event())
 
@@ -533,23 +540,35 @@ class Simulation:
 
     # ------------------------------------------------------------------ run
 
-    def run(self, progress: Callable[[float], None] | None = None, record: Iterable[str] | None = None) -> Result:
-        """Run to the end of the scenario, recording every ``record_every``-th step."""
+    def run(self, progress: Callable[[float], None] | None = None, record: Iterable[str] | None = None,
+            record_every: int | None = None) -> Result:
+        """Run to the end of the scenario. The metrics sample every ``integrator.record_every``-th
+        step and the final time (:mod:`sim_core.streaming_metrics`), whatever is kept; the
+        recording keeps ``record`` (default the scenario's list, with the metrics' signals)
+        every ``record_every``-th step (default: the metrics' rate; rounded up to a multiple
+        of it) and always the final time."""
         names = list(record) if record is not None else self.scenario.record
-        if names is not None:  # metrics need their signals whatever the record list says
+        if names is not None:  # kept with the recording, as the metrics' samples
             names = names + [m.signal for m in self.scenario.metrics if m.signal not in names]
+        every = self.record_every
+        keep_every = every if record_every is None else every * max(1, -(-int(record_every) // every))
         t0 = _time.perf_counter()
-        n_rec = (self.n_steps - self.k + self.record_every - 1) // self.record_every + 1
+        k_start = self.k
+        n_keep = (self.n_steps - self.k + keep_every - 1) // keep_every + 1
+        stream = MetricStream(self.scenario.metrics, self.t, self.n_steps * self.h)
+        only = (set(names) | stream.signals()) if names is not None else None
         buf: dict[str, np.ndarray] | None = None
-        times = np.empty(n_rec)
+        times = np.empty(n_keep)
         r = 0
         report_every = max(1, self.n_steps // 200)
         next_report = report_every
         frozen_sig = None
+        self.python_steps, self.python_reason = 0, None
         while True:
             at_end = self.k >= self.n_steps
+            in_loop = False  # the metrics took these samples inside the compiled loop
             if at_end:
-                rec_t = np.array([self.t])
+                steps = np.array([self.k])
                 with np.errstate(all="ignore"):
                     sig = {k: v[:, None] for k, v in self.signals_now().items()}
             elif frozen_sig is not None or self.frozen.all():
@@ -558,36 +577,49 @@ class Simulation:
                 if frozen_sig is None:
                     with np.errstate(all="ignore"):  # diverged members' signals are inf/nan by design
                         frozen_sig = {k: np.array(v)[:, None] for k, v in self.signals_now().items()}
-                rec_t = np.array([self.t])
-                sig = frozen_sig if self.k % self.record_every == 0 else None
+                steps = np.array([self.k])
+                sig = frozen_sig if self.k % every == 0 else None
                 self.k += 1
                 self.t = self.k * self.h
-            elif (m := self._compiled_segment(min(self.n_steps - self.k, self._record_block() * self.record_every))) > 0:
-                steps, rec_aux = compiled_loop.advance(self, m, record=True)
+            elif (m := self._compiled_segment(min(self.n_steps - self.k, self._record_block() * (
+                    keep_every if (can := compiled_loop.metrics_in_loop(self, stream)) else every)))) > 0:
+                in_loop = can
+                if in_loop:
+                    steps, rec_aux = compiled_loop.advance_with_metrics(self, m, keep_every, stream)
+                else:
+                    steps, rec_aux = compiled_loop.advance(self, m, record=True)
+                sig = None
                 if len(steps):
                     with np.errstate(all="ignore"):
-                        sig = self.signals_now(rec_aux, only=set(names) if names else None)
-                    rec_t = steps * self.h
-                else:
-                    sig = None
+                        sig = self.signals_now(rec_aux, only=only)
             else:
                 aux = self._step_once_keep_t()
+                self.python_steps += 1
                 sig = self.signals_now(aux) if aux is not None else None
-                rec_t = np.array([self._rec_t])
+                steps = np.array([self.k - 1])
                 if sig is not None:
                     sig = {k: v[:, None] for k, v in sig.items()}
             if sig is not None:
+                rec_t = steps * self.h
                 if buf is None:
                     keep = names if names is not None else list(sig)
                     missing = [n for n in keep if n not in sig]
                     if missing:
                         raise ScenarioError(f"record: unknown signals {missing}; available: {sorted(sig)}")
-                    buf = {n: np.empty((self.B, n_rec) + sig[n].shape[2:]) for n in keep}
-                R = len(rec_t)
-                for n, arr in buf.items():
-                    arr[:, r:r + R] = sig[n]
-                times[r:r + R] = rec_t
-                r += R
+                    buf = {n: np.empty((self.B, n_keep) + sig[n].shape[2:]) for n in keep}
+                if not in_loop:
+                    try:
+                        with np.errstate(all="ignore"):
+                            stream.feed(rec_t, sig)
+                    except KeyError as e:
+                        raise ScenarioError(f"{self.scenario.name}: {e.args[0]}") from None
+                sel = (steps % keep_every == 0) | (steps >= self.n_steps)
+                R = int(sel.sum())
+                if R:
+                    for n, arr in buf.items():
+                        arr[:, r:r + R] = sig[n] if R == len(sel) else sig[n][:, sel]
+                    times[r:r + R] = rec_t[sel]
+                    r += R
             if at_end:
                 break
             if progress is not None and self.k >= next_report:
@@ -597,12 +629,9 @@ class Simulation:
             progress(1.0)
         t = times[:r]
         signals = {n: a[:, :r] for n, a in buf.items()}
-        metrics = {}
-        for m in self.scenario.metrics:
-            try:
-                metrics[m.name] = evaluate(m, t, signals)
-            except KeyError as e:
-                raise ScenarioError(f"{self.scenario.name}: {e.args[0]}") from None
+        with np.errstate(all="ignore"):
+            metrics = stream.values()
+        reason = self.python_reason if self.python_steps else None
         return Result(
             scenario=self.scenario.name,
             t=t,
@@ -613,6 +642,8 @@ class Simulation:
             member_offset=self.member_offset,
             wall_time=_time.perf_counter() - t0,
             steps=self.k,
+            info={"compiled": reason is None, "python_steps": self.python_steps,
+                  **({"not_compiled": reason} if reason else {}), "steps_run": self.k - k_start},
         )
 
     def _record_block(self) -> int:

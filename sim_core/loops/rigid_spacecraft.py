@@ -27,6 +27,8 @@ registers.
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -35,9 +37,10 @@ from sim_core.controllers.mrp_feedback import mrp_feedback_into
 from sim_core.controllers.quaternion_pd import quaternion_pd_into
 from sim_core.math.compiled import kernel
 from sim_core.math.functions import clip_scalar
-from sim_core.math.quaternion import quat_normalize_into
+from sim_core.math.quaternion import quat_angle_of, quat_error_into, quat_normalize_into
 from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
 from sim_core.result import MemberStatus
+from sim_core.streaming_metrics import N_ACC, N_PAR, MetricStream, metric_sample
 
 if TYPE_CHECKING:
     from sim_core.simulation import Simulation
@@ -74,9 +77,49 @@ def not_covered(sim: "Simulation") -> str | None:
     return None
 
 
+#: signals the loop computes itself for in-loop metrics, by code
+METRIC_SIGNALS = {"attitude_error_angle": 0, "torque": 1, "command": 2, "actuator_output": 3,
+                  "actuator_before_faults": 3, "omega": 4, "attitude_error_vector": 5}
+#: where each of them sits in the loop's signal row (:func:`_signal_row`): offset, length
+#: (the channels' length is the chain's)
+ROW_OFF = np.array([0, 4, 7, 13, 10, 1], dtype=np.int64)
+ROW_LEN = np.array([1, 3, 3, 0, 3, 3], dtype=np.int64)
+#: how a metric reduces its signal to a number per sample: norm, max |c|, component, |component|
+NORM, MAX_ABS, COMPONENT, ABS_COMPONENT = range(4)
+#: members below which a segment runs in the calling thread only
+_SPLIT_MEMBERS = 256
+
+
+def metrics_in_loop(sim: "Simulation", stream: MetricStream) -> bool:
+    """Whether every metric of ``stream`` is one this loop samples itself."""
+    return not stream.whole and all(
+        m.signal in METRIC_SIGNALS and m.agent is None for m in stream.streamed)
+
+
+def _metric_codes(stream: MetricStream | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Signal, reduction and component of each streamed metric, for the kernel."""
+    ms = stream.streamed if stream is not None else []
+    sig = np.array([METRIC_SIGNALS[m.signal] for m in ms], dtype=np.int64)
+    mode = np.array([(ABS_COMPONENT if m.kind == "max_abs" else COMPONENT) if m.component is not None
+                     else (MAX_ABS if m.kind == "max_abs" or m.reduce == "max_abs" else NORM) for m in ms],
+                    dtype=np.int64)
+    comp = np.array([m.component or 0 for m in ms], dtype=np.int64)
+    return sig, mode, comp
+
+
 def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, dict] | None:
     """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
     indices and their stage-1 signals (:func:`recorded_aux`)."""
+    return _advance(sim, n, sim.record_every if record else 0, None)
+
+
+def advance_with_metrics(sim: "Simulation", n: int, keep_every: int, stream: MetricStream) -> tuple[np.ndarray, dict]:
+    """Run ``n`` steps, sampling ``stream``'s metrics every ``record_every``-th step inside the
+    loop and keeping every ``keep_every``-th step's stage-1 signals."""
+    return _advance(sim, n, keep_every, stream)
+
+
+def _advance(sim: "Simulation", n: int, rec_every: int, stream: MetricStream | None):
     B = sim.B
     law = sim.controllers[sim.active]
     gains = np.stack([law.gains[g] for g in law.kernel_gains], axis=1)
@@ -89,20 +132,25 @@ def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, dict] 
         sim._held["u_cmd"] = np.zeros((B, 3))
     u_held = np.ascontiguousarray(sim._held["u_cmd"], dtype=float)
     rec_steps = np.arange(sim.k, sim.k + n)
-    if record:
-        rec_steps = rec_steps[rec_steps % sim.record_every == 0]
-    R = len(rec_steps) if record else 0
+    if rec_every:
+        rec_steps = rec_steps[rec_steps % rec_every == 0]
+    R = len(rec_steps) if rec_every else 0
     rec_x = np.empty((B, R, sim.x.shape[1]))
     rec_u = np.empty((B, R, 3))
     div_step = np.full(B, -1, dtype=np.int64)
     div_col = np.zeros(B, dtype=np.int64)
     x = np.array(sim.x, order="C")  # a new array, as a Python step makes: callers may hold views of the old
     frozen = sim.frozen.copy()
-    _segment(
-        x, n, sim.k, sim.ctrl_every or 0, LAWS[law.kind], gains, sim.ref["q"], sim.ref["omega"],
-        A, lim, D, n_ch, sim.plant.J, sim.plant.J_inv, sim.h, float(sim.limit),
-        frozen, u_held, sim.record_every if record else 0, rec_x, rec_u, div_step, div_col,
-    )
+    m_sig, m_mode, m_comp = _metric_codes(stream)
+    if stream is not None:
+        acc, kinds, pars, m_every = stream.allocate(B), stream.kinds, stream.pars, sim.record_every
+    else:
+        acc, kinds, pars, m_every = np.zeros((B, 0, N_ACC)), m_sig, np.zeros((0, N_PAR)), 0
+    per_member = (x, gains, sim.ref["q"], sim.ref["omega"], sim.plant.J, sim.plant.J_inv, frozen, u_held,
+                  rec_x, rec_u, div_step, div_col, acc)
+    shared = (n, sim.k, sim.ctrl_every or 0, LAWS[law.kind], A, lim, D, n_ch, sim.h, float(sim.limit), rec_every,
+              m_every, kinds, pars, m_sig, m_mode, m_comp)
+    _run_split(B, per_member, shared)
     sim.x = x
     sim._held["u_cmd"] = u_held
     for b in np.flatnonzero(div_step >= 0):
@@ -110,7 +158,38 @@ def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, dict] 
     sim.frozen = frozen
     sim.k += n
     sim.t = sim.k * sim.h
-    return (rec_steps, recorded_aux(sim, rec_x, rec_u)) if record else None
+    return (rec_steps, recorded_aux(sim, rec_x, rec_u)) if rec_every else None
+
+
+def _run_split(B: int, per_member: tuple, shared: tuple) -> None:
+    """The segment over member ranges, one per core, in threads (the kernel releases the
+    GIL; members are independent, so the ranges' results are those of one call)."""
+    parts = _threads() if B >= _SPLIT_MEMBERS else 1
+    cuts = np.linspace(0, B, parts + 1).astype(int)
+    views = [[a[lo:hi] for a in per_member] for lo, hi in zip(cuts[:-1], cuts[1:])]
+    if parts == 1:
+        _segment(*views[0], *shared)
+        return
+    futures = [_pool().submit(_segment, *v, *shared) for v in views]
+    for f in futures:
+        f.result()
+
+
+_POOL: ThreadPoolExecutor | None = None
+
+
+def _threads() -> int:
+    try:
+        return max(1, min(8, len(os.sched_getaffinity(0))))
+    except AttributeError:  # not Linux
+        return max(1, min(8, os.cpu_count() or 1))
+
+
+def _pool() -> ThreadPoolExecutor:
+    global _POOL
+    if _POOL is None:
+        _POOL = ThreadPoolExecutor(max_workers=_threads(), thread_name_prefix="attlab-loop")
+    return _POOL
 
 
 def recorded_aux(sim: "Simulation", X: np.ndarray, U: np.ndarray) -> dict:
@@ -125,17 +204,20 @@ def recorded_aux(sim: "Simulation", X: np.ndarray, U: np.ndarray) -> dict:
             "disturbance": np.zeros(X.shape[:2] + sim.plant.disturbance_shape), "controller_states": {}}
 
 
-def _segment(x, n, k0, ctrl_every, law, gains, q_ref, w_ref, A, lim, D, n_ch, J, J_inv, h, limit,
-             frozen, u_held, rec_every, rec_x, rec_u, div_step, div_col) -> None:
+def _segment(x, gains, q_ref, w_ref, J, J_inv, frozen, u_held, rec_x, rec_u, div_step, div_col, acc,
+             n, k0, ctrl_every, law, A, lim, D, n_ch, h, limit, rec_every, m_every, kinds, pars, m_sig, m_mode,
+             m_comp) -> None:
     """Call :func:`rigid_spacecraft_segment` with its one signature: C-contiguous float64
-    arrays (``x``, ``u_held`` and the recordings are written in place and made so by the
-    caller), boolean ``frozen``, int64 divergence arrays, Python ints and floats. One
+    arrays (``x``, ``u_held``, the recordings and ``acc`` are written in place and made so by
+    the caller), boolean ``frozen``, int64 index arrays, Python ints and floats. One
     signature means the kernel cache holds every version the lab calls, compiled once under
     its lock (:func:`warm`), and no process ever compiles it outside that lock."""
     f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    i = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
     rigid_spacecraft_segment(x, int(n), int(k0), int(ctrl_every), int(law), f(gains), f(q_ref), f(w_ref),
                              f(A), f(lim), f(D), int(n_ch), f(J), f(J_inv), float(h), float(limit), frozen,
-                             u_held, int(rec_every), rec_x, rec_u, div_step, div_col)
+                             u_held, int(rec_every), rec_x, rec_u, div_step, div_col, int(m_every), i(kinds),
+                             f(pars), i(m_sig), i(m_mode), i(m_comp), acc)
 
 
 def warm() -> None:
@@ -143,9 +225,11 @@ def warm() -> None:
     x = np.zeros((1, 7))
     x[0, 0] = 1.0
     e3 = np.eye(3)[None]
-    _segment(x, 1, 0, 0, 0, np.ones((1, 3)), x[:, :4], np.zeros((1, 3)), np.eye(3), np.ones(3), np.eye(3), 3,
-             e3, e3, 0.1, 1e6, np.zeros(1, dtype=bool), np.zeros((1, 3)), 1, np.empty((1, 1, 7)),
-             np.empty((1, 1, 3)), np.full(1, -1, dtype=np.int64), np.zeros(1, dtype=np.int64))
+    z = np.zeros(1, dtype=np.int64)
+    _segment(x, np.ones((1, 3)), x[:, :4], np.zeros((1, 3)), e3, e3, np.zeros(1, dtype=bool), np.zeros((1, 3)),
+             np.empty((1, 1, 7)), np.empty((1, 1, 3)), np.full(1, -1, dtype=np.int64), z.copy(),
+             np.zeros((1, 1, N_ACC)), 1, 0, 0, 0, np.eye(3), np.ones(3), np.eye(3), 3, 0.1, 1e6, 1, 1, z,
+             np.zeros((1, N_PAR)), z, z, z)
 
 
 @kernel
@@ -182,16 +266,61 @@ def _derivative(q, w, u, A, lim, D, n_ch, J, J_inv, ch, tau, zero3, dq, dw):
 
 
 @kernel
+def _signal_row(q, w, qr, u, ch, n_ch, tau, qe, row):
+    """The signals the metrics may sample, at the step's start, into ``row`` (laid out as
+    :data:`ROW`). Straight-line code: picking arrays under branches makes numba keep
+    reference counts on every use, which cost more than computing all of them."""
+    quat_error_into(q, qr, qe)
+    row[0] = quat_angle_of(qe)
+    for i in range(3):
+        row[1 + i] = qe[1 + i]
+        row[4 + i] = tau[i]
+        row[7 + i] = u[i]
+        row[10 + i] = w[i]
+    for i in range(n_ch):
+        row[13 + i] = ch[i]
+
+
+@kernel
+def _reduce(row, off, m, mode, comp) -> float:
+    """``row[off:off+m]`` reduced by ``mode`` (:data:`NORM` ...) to one sample."""
+    if mode == 2:
+        return row[off + comp]
+    if mode == 3:
+        return abs(row[off + comp])
+    y = 0.0
+    for i in range(m):
+        a = abs(row[off + i])
+        if mode == 1:
+            if a != a:
+                return a  # nan, as numpy's max
+            y = max(y, a)
+        else:
+            y += a * a
+    return y if mode == 1 else np.sqrt(y)
+
+
+@kernel
 def rigid_spacecraft_segment(x, n, k0, ctrl_every, law, gains, q_ref, w_ref, A, lim, D, n_ch, J, J_inv, h,
-                             limit, frozen, u_held, rec_every, rec_x, rec_u, div_step, div_col):
-    """``n`` RK4 steps from step ``k0`` for every member of ``x`` (B, 7), in place. Views
-    are taken outside the step loop: a slice in the loop costs more than the step's math."""
+                             limit, frozen, u_held, rec_every, rec_x, rec_u, div_step, div_col, m_every, kinds,
+                             pars, m_sig, m_mode, m_comp, acc):
+    """``n`` RK4 steps from step ``k0`` for every member of ``x`` (B, 7), in place; every
+    ``m_every``-th step (0: never) each metric of ``kinds`` takes its sample into ``acc``
+    (:func:`sim_core.streaming_metrics.metric_sample`). Views are taken outside the step
+    loop: a slice in the loop costs more than the step's math."""
     B = x.shape[0]
     NX = 7
+    M = kinds.shape[0]
     ch = np.empty(max(n_ch, 1))
     tau = np.empty(3)
     zero3 = np.zeros(3)
     work = np.empty(4)
+    qe = np.empty(4)
+    row = np.empty(13 + n_ch)
+    m_off = np.empty(M, dtype=np.int64)
+    m_len = np.empty(M, dtype=np.int64)
+    for m in range(M):
+        m_off[m], m_len[m] = ROW_OFF[m_sig[m]], (n_ch if m_sig[m] == 3 else ROW_LEN[m_sig[m]])
     u = np.empty(3)
     xs = np.empty(NX)
     xn = np.empty(NX)
@@ -211,6 +340,7 @@ def rigid_spacecraft_segment(x, n, k0, ctrl_every, law, gains, q_ref, w_ref, A, 
         Jb = J[b]
         Jib = J_inv[b]
         ub = u_held[b]
+        accb = acc[b]
         u_stage = ub if sampled else u
         q_b, w_b = xb[0:4], xb[4:7]
         r = 0
@@ -224,10 +354,19 @@ def rigid_spacecraft_segment(x, n, k0, ctrl_every, law, gains, q_ref, w_ref, A, 
                 for i in range(3):
                     rec_u[b, r, i] = ub[i]
                 r += 1
+            sample = M > 0 and k % m_every == 0
+            if frozen[b] and not sample:
+                continue
+            # RK4 (same stage order and sums as sim_core.integrators.rk4); stage 1 also gives
+            # the channels and torque the metrics sample
+            _derivative(q_b, w_b, ub, A, lim, D, n_ch, Jb, Jib, ch, tau, zero3, k1q, k1w)
+            if sample:
+                _signal_row(q_b, w_b, qr, ub, ch, n_ch, tau, qe, row)
+                for m in range(M):
+                    y = _reduce(row, m_off[m], m_len[m], m_mode[m], m_comp[m])
+                    metric_sample(kinds[m], pars, accb, m, y, k * h)
             if frozen[b]:
                 continue
-            # RK4 (same stage order and sums as sim_core.integrators.rk4)
-            _derivative(q_b, w_b, ub, A, lim, D, n_ch, Jb, Jib, ch, tau, zero3, k1q, k1w)
             for i in range(NX):
                 xs[i] = xb[i] + half * k1[i]
             if not sampled:

@@ -138,10 +138,20 @@ def quat_to_rotvec(q: ArrayLike) -> NDArray[np.float64]:
     return 2.0 * quat_log(quat_canonical(q))
 
 
+@kernel
+def quat_angle_of(q) -> float:
+    """Rotation angle in ``[0, π]`` of one member's ``q``: ``2 atan2(|qv|, |q0|)``."""
+    return 2.0 * np.arctan2(np.sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]), abs(q[0]))
+
+
+@gufunc("(n)->()")
+def _quat_angle(q, out):
+    out[0] = quat_angle_of(q)
+
+
 def quat_angle(q: ArrayLike) -> NDArray[np.float64]:
-    """Rotation angle in ``[0, π]`` of ``q``: ``2 atan2(|qv|, |q0|)``."""
-    q = np.asarray(q, dtype=float)
-    return 2.0 * np.arctan2(np.linalg.norm(q[..., 1:], axis=-1), np.abs(q[..., 0]))
+    """Rotation angle in ``[0, π]`` of ``q`` (:func:`quat_angle_of`), over leading axes."""
+    return _quat_angle(np.asarray(q, dtype=float))
 
 
 @kernel

@@ -1,0 +1,191 @@
+"""Metrics updated sample by sample as a run goes, so that their values do not depend on
+what the run keeps.
+
+A metric is sampled every ``integrator.record_every``-th step of its scenario (every step by
+default) and at the final time, whatever the recording keeps (a Monte Carlo run keeps a
+decimated recording, or only the final state). Each sample ``y(t)`` (the metric's scalar
+series, :func:`sim_core.metrics.scalar_series`) updates a few accumulators per member; the
+values equal :func:`sim_core.metrics.evaluate` on the same samples (up to summation order):
+
+- settling time: the sample time after the last ``y > threshold`` (``t_first`` if none,
+  ``inf`` if the last sample exceeds)
+- energy ``Σ ½(y_k² + y_{k-1}²)(t_k - t_{k-1})``, effort the same with ``y`` (trapezoids, up
+  to ``until``)
+- mean (steady-state error, RMSE as ``sqrt(mean y²)``) and maximum (steady-state maximum,
+  ``max``, ``max_abs``) over the final window ``t >= t_last - w`` (``w`` default 10 % of the
+  run) or the whole run, and the final value.
+
+The accumulator update is one kernel, :func:`metric_sample`, that a compiled loop calls in
+its step loop (:mod:`sim_core.loops.rigid_spacecraft`) and :meth:`MetricStream.feed` calls
+on blocks of samples computed in numpy. Overshoot, crossing and the path lengths need the
+whole series (a sign chosen from the largest excursion, unwrapped angles): their signal is
+kept at the metric rate and evaluated at the end.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+from sim_core.math.compiled import kernel
+from sim_core.metrics import evaluate, scalar_series
+
+SETTLING, MEAN, MAXIMUM, ENERGY, EFFORT, RMS, FINAL = range(7)
+#: scenario metric kinds that stream, with their accumulator kind
+STREAMED = {"settling_time": SETTLING, "steady_state_error": MEAN, "steady_state_max": MAXIMUM, "energy": ENERGY,
+            "effort": EFFORT, "rmse": RMS, "final": FINAL, "max": MAXIMUM, "max_abs": MAXIMUM}
+N_ACC = 6
+#: per-metric parameters: threshold, until (energy/effort), window start
+N_PAR = 3
+
+
+@kernel
+def metric_sample(kind, pars, acc, m, y, t):
+    """Update one member's accumulators ``acc[m]`` (of ``(M, N_ACC)``) of metric ``m`` (its
+    parameters ``pars[m]``) with the sample ``y`` at time ``t``. ``acc[m, 5]`` counts
+    samples; ``acc[m, 4]`` is the first sample's time. (Rows are indexed, not sliced: a
+    view per sample costs more than the update.)"""
+    n = acc[m, 5]
+    if n == 0.0:
+        acc[m, 4] = t
+    if kind == SETTLING:  # acc: time after the last exceedance, pending, any exceedance
+        if acc[m, 1] > 0.0:
+            acc[m, 0] = t
+            acc[m, 1] = 0.0
+        if y > pars[m, 0]:
+            acc[m, 1] = 1.0
+            acc[m, 2] = 1.0
+    elif kind == ENERGY or kind == EFFORT:  # acc: sum, previous sample, previous time
+        if t <= pars[m, 1] + 1e-12:
+            v = y * y if kind == ENERGY else y
+            if n > 0.0:
+                acc[m, 0] += 0.5 * (v + acc[m, 1]) * (t - acc[m, 2])
+            acc[m, 1] = v
+            acc[m, 2] = t
+    elif kind == MEAN or kind == RMS:  # acc: sum, count in the window
+        if t >= pars[m, 2]:
+            acc[m, 0] += y if kind == MEAN else y * y
+            acc[m, 1] += 1.0
+    elif kind == MAXIMUM:  # acc: maximum in the window (nan once any sample is nan, as numpy)
+        if t >= pars[m, 2]:
+            if acc[m, 1] == 0.0 or y > acc[m, 0] or y != y:
+                if acc[m, 0] == acc[m, 0]:
+                    acc[m, 0] = y
+            acc[m, 1] = 1.0
+    else:  # FINAL
+        acc[m, 0] = y
+    acc[m, 5] = n + 1.0
+
+
+@kernel
+def metric_value(kind, acc) -> float:
+    """The metric of one member from its accumulators."""
+    if kind == SETTLING:
+        if acc[2] == 0.0:
+            return acc[4]
+        return np.inf if acc[1] > 0.0 else acc[0]
+    if kind == MEAN:
+        return acc[0] / acc[1]
+    if kind == RMS:
+        return np.sqrt(acc[0] / acc[1])
+    return acc[0]
+
+
+@kernel
+def _feed_block(kinds, pars, acc, Y, T):
+    """Samples ``Y`` (B, M, R) at times ``T`` (R) into ``acc`` (B, M, N_ACC)."""
+    for b in range(Y.shape[0]):
+        for m in range(Y.shape[1]):
+            for r in range(Y.shape[2]):
+                metric_sample(kinds[m], pars, acc[b], m, Y[b, m, r], T[r])
+
+
+@kernel
+def _values(kinds, acc, out):
+    for b in range(acc.shape[0]):
+        for m in range(acc.shape[1]):
+            out[b, m] = metric_value(kinds[m], acc[b, m])
+
+
+def _feed(kinds, pars, acc, Y, T) -> None:
+    """:func:`_feed_block` with its one signature (see :func:`warm`)."""
+    f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    _feed_block(np.ascontiguousarray(kinds, dtype=np.int64), f(pars), acc, f(Y), f(T))
+
+
+def warm() -> None:
+    """Compile (or load) the block kernels, under the kernel cache's lock."""
+    kinds = np.zeros(1, dtype=np.int64)
+    acc = np.zeros((1, 1, N_ACC))
+    _feed(kinds, np.zeros((1, N_PAR)), acc, np.zeros((1, 1, 1)), np.zeros(1))
+    _values(kinds, acc, np.zeros((1, 1)))
+
+
+class MetricStream:
+    """The metrics of a run from ``t_first`` to ``t_last``, fed sample blocks as it goes."""
+
+    def __init__(self, metrics: Sequence, t_first: float, t_last: float):
+        self.metrics = list(metrics)
+        self.streamed = [m for m in self.metrics if m.kind in STREAMED]
+        self.whole = [m for m in self.metrics if m.kind not in STREAMED]
+        self.kinds = np.array([STREAMED[m.kind] for m in self.streamed], dtype=np.int64)
+        self.pars = np.zeros((len(self.streamed), N_PAR))
+        span = t_last - t_first
+        for i, m in enumerate(self.streamed):
+            self.pars[i, 0] = m.threshold if m.threshold is not None else np.inf
+            self.pars[i, 1] = m.until if m.until is not None else np.inf
+            if m.kind in ("steady_state_error", "steady_state_max") or (m.kind == "rmse" and m.window is not None):
+                w = m.window if m.window is not None else 0.1 * span
+                self.pars[i, 2] = t_last - w - 1e-12
+            else:
+                self.pars[i, 2] = -np.inf
+        self.acc: np.ndarray | None = None
+        self._series: dict[str, list[np.ndarray]] = {m.signal: [] for m in self.whole}
+        self._t: list[np.ndarray] = []
+
+    def allocate(self, members: int) -> np.ndarray:
+        """The accumulators ``(B, M, N_ACC)``, zeroed on first use (a compiled loop updates them)."""
+        if self.acc is None:
+            self.acc = np.zeros((members, len(self.streamed), N_ACC))
+        return self.acc
+
+    def signals(self) -> set[str]:
+        return {m.signal for m in self.metrics}
+
+    def feed(self, t: np.ndarray, signals: dict[str, np.ndarray]) -> None:
+        """Samples at times ``t`` (R,) of signals shaped (B, R, ...)."""
+        missing = [m for m in self.metrics if m.signal not in signals]
+        if missing:
+            m = missing[0]
+            raise KeyError(f"metric {m.name!r}: signal {m.signal!r} is not recorded; recorded: {sorted(signals)}")
+        if self.streamed:
+            B = next(iter(signals.values())).shape[0]
+            Y = np.stack([_series(m, signals[m.signal]) for m in self.streamed], axis=1)
+            _feed(self.kinds, self.pars, self.allocate(B), Y, t)
+        for name in self._series:
+            self._series[name].append(signals[name])
+        if self.whole:
+            self._t.append(np.asarray(t, dtype=float))
+
+    def values(self) -> dict[str, np.ndarray]:
+        out: dict[str, np.ndarray] = {}
+        if self.streamed and self.acc is not None:
+            v = np.empty(self.acc.shape[:2])
+            _values(self.kinds, self.acc, v)
+            out.update({m.name: v[:, i] for i, m in enumerate(self.streamed)})
+        if self.whole:
+            t = np.concatenate(self._t)
+            sig = {k: np.concatenate(v, axis=1) for k, v in self._series.items()}
+            out.update({m.name: evaluate(m, t, sig) for m in self.whole})
+        return {m.name: out[m.name] for m in self.metrics}
+
+
+def _series(metric, x: np.ndarray) -> np.ndarray:
+    """The scalar series ``(B, R)`` a streamed metric samples (as :func:`evaluate` reduces)."""
+    if metric.kind == "max_abs":
+        xx = np.abs(x if metric.agent is None else x[:, :, metric.agent])
+        if metric.component is not None:
+            xx = xx[..., metric.component]
+        return xx.reshape(xx.shape[0], xx.shape[1], -1).max(axis=-1)
+    return scalar_series(x, metric.component, metric.agent, metric.reduce)

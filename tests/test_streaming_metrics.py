@@ -1,0 +1,120 @@
+"""Metrics taken sample by sample as the run goes: the same values as evaluating the whole
+recording, whatever the run keeps, in the compiled loop and in Python."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from sim_core import compiled_loop
+from sim_core.metrics import evaluate
+from sim_core.scenario import Metric, apply_overrides
+from sim_core.simulation import Simulation
+from sim_core.streaming_metrics import MetricStream
+
+METRICS = [
+    Metric(name="settle", kind="settling_time", signal="x", threshold=0.4),
+    Metric(name="settle_c", kind="settling_time", signal="x", component=1, threshold=0.1),
+    Metric(name="settle_never", kind="settling_time", signal="x", threshold=50.0),
+    Metric(name="sse", kind="steady_state_error", signal="x"),
+    Metric(name="sse_w", kind="steady_state_error", signal="x", window=0.5, reduce="max_abs"),
+    Metric(name="ssmax", kind="steady_state_max", signal="x", window=0.3),
+    Metric(name="energy", kind="energy", signal="x"),
+    Metric(name="energy_until", kind="energy", signal="x", until=1.1),
+    Metric(name="effort", kind="effort", signal="x"),
+    Metric(name="rmse", kind="rmse", signal="x"),
+    Metric(name="rmse_w", kind="rmse", signal="x", window=0.7),
+    Metric(name="final", kind="final", signal="x", component=2),
+    Metric(name="max", kind="max", signal="x"),
+    Metric(name="max_abs", kind="max_abs", signal="x"),
+    Metric(name="max_abs_c", kind="max_abs", signal="x", component=0),
+    Metric(name="overshoot", kind="overshoot", signal="x"),
+    Metric(name="crossing", kind="crossing", signal="x"),
+    Metric(name="path", kind="path_length", signal="x"),
+]
+
+
+def test_stream_equals_evaluating_the_whole_recording():
+    rng = np.random.default_rng(4)
+    T = 61
+    t = np.linspace(0.0, 3.0, T)
+    x = np.exp(-t)[None, :, None] * rng.normal(size=(5, 1, 3)) + 0.05 * rng.normal(size=(5, T, 3))
+    x[3, 20:] = np.nan  # a diverged member: nan propagates as numpy's reductions do
+    whole = {m.name: evaluate(m, t, {"x": x}) for m in METRICS}
+    assert np.ptp(whole["settle"][:3]) > 0 and np.isfinite(whole["energy"][0])  # the data exercise them
+    for cuts in ([T], [1] * T, [7, 1, 30, 23]):
+        stream = MetricStream(METRICS, t[0], t[-1])
+        i = 0
+        for n in cuts:
+            stream.feed(t[i:i + n], {"x": x[:, i:i + n]})
+            i += n
+        got = stream.values()
+        for m in METRICS:
+            np.testing.assert_allclose(got[m.name], whole[m.name], rtol=1e-13, atol=1e-13, err_msg=f"{m.name} {cuts}")
+
+
+@pytest.fixture
+def peer(scenario_doc):
+    return apply_overrides(scenario_doc("peers/basilisk_mrp_feedback"), {
+        "integrator.duration": 6.0,
+        "actuators": {"saturation": [0.25, 0.3, 0.3]},
+        "metrics": [
+            {"name": "settle", "kind": "settling_time", "signal": "attitude_error_angle", "threshold": 1.15},
+            {"name": "energy", "kind": "energy", "signal": "torque", "until": 4.0},
+            {"name": "effort", "kind": "effort", "signal": "command"},
+            {"name": "peak_channel", "kind": "max_abs", "signal": "actuator_output", "component": 1},
+            {"name": "rate_rmse", "kind": "rmse", "signal": "omega", "window": 2.0},
+            {"name": "err_y", "kind": "steady_state_error", "signal": "attitude_error_vector", "component": 1},
+            {"name": "err_max", "kind": "steady_state_max", "signal": "attitude_error_vector", "reduce": "max_abs"},
+            {"name": "final_rate", "kind": "final", "signal": "omega"},
+        ],
+    })
+
+
+def test_compiled_loop_samples_every_metric_itself_and_agrees_with_python(peer):
+    fast = Simulation.from_document(peer, members=6, seed=2)
+    stream = MetricStream(fast.scenario.metrics, 0.0, fast.n_steps * fast.h)
+    assert compiled_loop.not_covered(fast) is None and compiled_loop.metrics_in_loop(fast, stream)
+    a = fast.run()
+    b = Simulation.from_document(peer, members=6, seed=2, compiled=False).run()
+    assert a.info["compiled"] and not b.info["compiled"] and b.info["not_compiled"] == "compiled=False"
+    assert np.abs(a.signals["q"][:, -1] - a.signals["q"][:, 0]).max() > 0.05  # the run moved
+    assert (np.abs(a.signals["actuator_output"]) >= 0.3 - 1e-12).any()  # the saturation binds
+    for k in a.metrics:
+        assert np.isfinite(a.metrics[k]).any(), k
+        np.testing.assert_allclose(a.metrics[k], b.metrics[k], rtol=0, atol=1e-12, err_msg=k)
+
+
+def test_metrics_do_not_depend_on_what_is_kept(peer):
+    full = Simulation.from_document(peer, members=4, seed=2).run()
+    n = full.steps
+    for every in (37, 2**62):
+        for compiled in (True, False):
+            r = Simulation.from_document(peer, members=4, seed=2, compiled=compiled).run(record_every=every)
+            kept = np.arange(0, n, min(every, n))
+            assert len(r.t) == len(kept) + 1 and r.t[-1] == pytest.approx(full.t[-1])  # the final time is kept
+            np.testing.assert_allclose(r.signals["q"][:, :-1], full.signals["q"][:, kept], rtol=0, atol=1e-12)
+            for k in full.metrics:
+                np.testing.assert_allclose(r.metrics[k], full.metrics[k], rtol=0, atol=1e-12, err_msg=f"{k} {every}")
+
+
+def test_a_python_stepped_run_says_why(peer):
+    doc = apply_overrides(peer, {"faults": [{"name": "f", "kind": "loss_of_effectiveness", "channels": [0], "value": 0.5}]})
+    r = Simulation.from_document(doc, members=2, seed=2).run()
+    assert r.info["compiled"] is False and r.info["not_compiled"] == "an enabled fault"
+    assert r.summary()["compiled"] is False and r.summary()["not_compiled"] == "an enabled fault"
+
+
+def test_cli_keeps_what_it_is_asked_to(tmp_path):
+    run = [sys.executable, "-m", "attlab.cli", "run", "peers/basilisk_mrp_feedback", "--set", "integrator.duration=2",
+           "--members", "3", "--json"]
+    summary = json.loads(subprocess.run(run, check=True, capture_output=True, text=True).stdout)
+    assert summary["compiled"] is True and summary["members"] == 3 and summary["t_final"] == pytest.approx(2.0)
+    out = tmp_path / "out"
+    subprocess.run(run + ["--out", str(out), "--record-every", "10"], check=True, capture_output=True)
+    with np.load(out / "signals.npz") as z:
+        assert z["t"].shape == (21,) and z["q"].shape == (3, 21, 4)
+    bad = subprocess.run(run + ["--record-every", "0"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "--record-every" in bad.stderr
