@@ -212,11 +212,11 @@ class Scenario(_Model):
         default={}, description="alternative laws the live lab can switch to by name"
     )
     observer: Optional[ObserverParams] = Field(default=None, description="rate/disturbance observer; null = measured rates")
-    actuators: ActuatorParams = ActuatorParams()
+    actuators: ActuatorParams = Field(default_factory=ActuatorParams)
     faults: list[FaultParams] = []
-    sensors: Sensors = Sensors()
-    disturbance: DisturbanceParams = DisturbanceParams()
-    reference: Reference = Reference()
+    sensors: Sensors = Field(default_factory=Sensors)
+    disturbance: DisturbanceParams = Field(default_factory=DisturbanceParams)
+    reference: Reference = Field(default_factory=Reference)
     integrator: Integrator
     record: Optional[list[str]] = Field(default=None, description="signals to record (default: all)")
     metrics: list[Metric] = []
@@ -466,24 +466,49 @@ def parse_override(text: str) -> tuple[str, Any]:
 # ----------------------------------------------------------------------------- Monte Carlo
 
 
+def _copy_along(doc: Any, path: str) -> Any:
+    """``doc`` with fresh copies of the dicts and lists on ``path`` (dotted keys and list
+    indices) and every other container shared, so that setting ``path`` in the result leaves
+    ``doc`` unchanged."""
+    top = copy.copy(doc)
+    node = top
+    for key in path.split(".")[:-1]:
+        if isinstance(node, dict) and key in node:
+            child = node[key]
+        elif isinstance(node, list) and key.lstrip("-").isdigit() and -len(node) <= int(key) < len(node):
+            key = int(key)
+            child = node[key]
+        else:
+            return top  # an unknown path: set_path reports it
+        if not isinstance(child, (dict, list)):
+            return top
+        node[key] = copy.copy(child)
+        node = node[key]
+    return top
+
+
 def member_documents(doc: dict, members: int, seed: int, offset: int = 0) -> list[dict]:
     """Documents of members ``offset .. offset+members-1`` with the dispersions drawn from
     each member's own generator (so member i is the same alone or in a batch)."""
     from sim_core.math import quat_exp, quat_multiply, quat_normalize
     from sim_core.sensors.random_streams import member_generator
 
-    disp = doc.get("dispersions") or []
-    if not disp:
+    raw = doc.get("dispersions") or []
+    if not raw:
         return [doc] * members
+    disp = []
+    for k, d in enumerate(raw):
+        try:
+            disp.append(Dispersion.model_validate(d))
+        except ValidationError as e:
+            raise ScenarioError(format_validation_error(e, f"dispersions.{k}")) from None
     out = []
     for i in range(offset, offset + members):
         rng = member_generator(seed, i)
-        m = copy.deepcopy(doc)
+        m = doc
+        for d in disp:  # a copy of the containers along each dispersed path; the rest is shared
+            m = _copy_along(m, d.path)
         for k, d in enumerate(disp):
-            try:
-                d = Dispersion.model_validate(d)
-            except ValidationError as e:
-                raise ScenarioError(format_validation_error(e, f"dispersions.{k}")) from None
             base = get_path(m, d.path)
             arr = np.asarray(base, dtype=float)
             if d.distribution == "normal":

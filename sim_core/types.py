@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Annotated
 
+import functools
+
 import numpy as np
 from pydantic import AfterValidator, Field
 
@@ -39,6 +41,20 @@ Quaternion = Annotated[list[FiniteFloat], AfterValidator(_unit_quaternion)]
 
 
 def _inertia(v: list[list[float]]) -> list[list[float]]:
+    """A symmetric positive-definite 3x3 matrix (checked once per distinct value: a Monte
+    Carlo batch validates the same inertia for every member)."""
+    try:
+        return [list(r) for r in _inertia_checked(tuple(tuple(r) for r in v))]
+    except TypeError:  # rows that are not sequences: let the check name the shape
+        return _inertia_check(v)
+
+
+@functools.lru_cache(maxsize=256)
+def _inertia_checked(v: tuple) -> tuple:
+    return tuple(tuple(r) for r in _inertia_check(v))
+
+
+def _inertia_check(v) -> list[list[float]]:
     a = np.asarray(v, dtype=float)
     if a.shape != (3, 3):
         raise ValueError(f"expected a 3x3 inertia matrix, got shape {a.shape}")

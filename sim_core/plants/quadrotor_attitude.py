@@ -46,7 +46,7 @@ class QuadrotorAttitudeParams(ComponentParams):
     kind: Literal["quadrotor_attitude"] = "quadrotor_attitude"
     inertia: list[PosFloat] = Field(default=[0.0119, 0.0131, 0.0232], description="diag(J1, J2, J3), kg·m²")
     rotors: Optional[RotorsParams] = None
-    initial: QuadrotorInitial = QuadrotorInitial()
+    initial: QuadrotorInitial = Field(default_factory=QuadrotorInitial)
 
 
 def euler_rate_matrix(theta: np.ndarray) -> np.ndarray:

@@ -56,8 +56,8 @@ class RelativePoseParams(ComponentParams):
     kind: Literal["relative_pose"] = "relative_pose"
     mass: PosFloat = Field(default=100.0, description="follower mass, kg")
     inertia: Inertia = Field(default=[[22, 0, 0], [0, 20, 0], [0, 0, 23]])
-    leader: LeaderOrbitParams = LeaderOrbitParams()
-    initial: RelativeInitial = RelativeInitial()
+    leader: LeaderOrbitParams = Field(default_factory=LeaderOrbitParams)
+    initial: RelativeInitial = Field(default_factory=RelativeInitial)
 
 
 def _hill_leader(nu, a, e, mu):

@@ -94,7 +94,7 @@ class RigidSpacecraftParams(ComponentParams):
     kind: Literal["rigid_spacecraft"] = "rigid_spacecraft"
     inertia: Inertia = Field(description="3x3 inertia about the centre of mass, kg·m² (or a diagonal)")
     wheels: Optional[ReactionWheelsParams] = None
-    initial: RigidInitial = RigidInitial()
+    initial: RigidInitial = Field(default_factory=RigidInitial)
 
 
 @register("plant")
