@@ -8,7 +8,7 @@
 The public functions and classes live in :mod:`attlab.api` and are loaded on first use, so
 that ``attlab`` (and the command line built on it) imports the numerical core only when a
 run needs it. ``attlab`` also holds the command line (:mod:`attlab.cli`), the scenario
-catalog (:mod:`attlab.catalog`) and the papers' claims (:mod:`attlab.claims`).
+catalog (:mod:`sim_core.catalog`) and the papers' claims (:mod:`attlab.claims`).
 """
 
 from __future__ import annotations

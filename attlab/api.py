@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from attlab import catalog
+from sim_core import catalog
 from sim_core.batch import run_batch
 from sim_core.result import Result
 from sim_core.scenario import Scenario, ScenarioError, apply_overrides, read_document, validate, variant_document

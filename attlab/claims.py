@@ -10,7 +10,7 @@ import os
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from attlab import catalog
+from sim_core import catalog
 from sim_core import kernel_cache
 from sim_core.claims import ClaimRow, evaluate, needed_variants, run_variant
 from sim_core.scenario import ScenarioError, read_document, validate

@@ -28,7 +28,7 @@ from typing import Sequence
 def _cmd_list(args) -> int:
     from rich.console import Console
 
-    from attlab import catalog
+    from sim_core import catalog
     from rich.table import Table
 
     table = Table("id", "description", box=None, show_header=True)
@@ -272,7 +272,7 @@ def _parse_limits(items: list[str]) -> dict:
 def _cmd_submit(args) -> int:
     from sim_core.scenario import ScenarioError, parse_override, read_document
 
-    from attlab import catalog
+    from sim_core import catalog
     from server.client import LabClient, LabError
 
     try:

@@ -10,7 +10,7 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from attlab import catalog
+from sim_core import catalog
 from server.config import Limits
 from sim_core.batch import check_record_size
 from sim_core.scenario import (

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from attlab.catalog import entries
+from sim_core.catalog import entries
 from sim_core.scenario import read_document, validate, variant_document
 from sim_core.simulation import Simulation
 

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from attlab.catalog import entries
+from sim_core.catalog import entries
 from sim_core.scenario import ScenarioError, apply_overrides, read_document
 from sim_core.simulation import Simulation
 

@@ -1,5 +1,5 @@
 """What an installed (not checked-out) copy needs: every module it imports declared, and every
-bundled scenario folder shipped with it (pyproject.toml's data-files, which attlab/catalog.py
+bundled scenario folder shipped with it (pyproject.toml's data-files, which sim_core/catalog.py
 reads from the environment's share/attitude-lab/scenarios)."""
 
 import sys

@@ -16,7 +16,7 @@ from typing import Any, Optional
 from fastapi import APIRouter, Body, HTTPException, Request, WebSocket, WebSocketDisconnect
 from fastapi.responses import FileResponse, HTMLResponse, RedirectResponse
 
-from attlab import catalog
+from sim_core import catalog
 from server.finite_json import NonFiniteNumber, loads_finite
 from server.job_request import RequestError, resolve_document, validate_doc, validate_events
 from server.origin import origin_allowed

@@ -6,7 +6,7 @@ from typing import Any
 
 from fastapi import APIRouter, Body, HTTPException
 
-from attlab import catalog
+from sim_core import catalog
 from server.job_request import validate_doc
 from server.models import ErrorResponse, ScenarioSummary, ValidationOK
 from sim_core.scenario import ScenarioError, read_document

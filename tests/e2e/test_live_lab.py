@@ -9,7 +9,7 @@ import httpx
 import numpy as np
 import pytest
 
-from attlab.catalog import entries
+from sim_core.catalog import entries
 from sim_core.math import mrp_from_quat
 from tests.e2e.conftest import ARTIFACTS
 
