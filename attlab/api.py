@@ -163,7 +163,8 @@ class RunResult:
 
 def run_document(document: Document, *, members: int = 1, seed: int | None = None,
                  progress: Callable[[float], None] | None = None, member_offset: int = 0,
-                 disperse: bool | None = None, record_every: int | str | None = "auto") -> RunResult:
+                 disperse: bool | None = None, record_every: int | str | None = "auto",
+                 on_chunk: Callable[[Result], Result] | None = None) -> RunResult:
     """Run a resolved :class:`Document` (large batches in member chunks, as one result).
 
     ``member_offset`` and ``disperse`` run members ``member_offset .. member_offset +
@@ -174,7 +175,8 @@ def run_document(document: Document, *, members: int = 1, seed: int | None = Non
     ``record_every``: keep every n-th step of the recording (rounded up to a multiple of the
     scenario's ``integrator.record_every``, at which the metrics sample whatever is kept);
     ``None`` keeps the scenario's stride; ``"auto"`` (default) keeps it for a single run and
-    at most about 1,000 samples a member for a Monte Carlo batch."""
+    at most about 1,000 samples a member for a Monte Carlo batch. ``on_chunk``: see
+    :func:`sim_core.batch.run_batch` (the command line's ``--out`` writes chunks with it)."""
     from sim_core.batch import default_record_every
     from sim_core.simulation import Simulation
 
@@ -188,11 +190,12 @@ def run_document(document: Document, *, members: int = 1, seed: int | None = Non
         raise ScenarioError(f"record_every: expected a whole number >= 1, 'auto' or None, got {record_every!r}")
     if member_offset == 0 and disperse in (None, members > 1):
         raw = run_batch(document.doc, int(members), seed=seed, source=document.source, progress=progress,
-                        record_every=record_every)
+                        record_every=record_every, on_chunk=on_chunk)
     else:
         sim = Simulation.from_document(document.doc, members=int(members), seed=seed, source=document.source,
                                        member_offset=int(member_offset), disperse=bool(disperse))
         raw = sim.run(progress=progress, record=document.scenario.record, record_every=record_every)
+        raw = on_chunk(raw) if on_chunk is not None else raw
     return RunResult(raw, document, seed)
 
 

@@ -74,7 +74,7 @@ def _cmd_run(args) -> int:
     from sim_core.scenario import ScenarioError, parse_override
 
     from attlab.api import run_document, scenario_document
-    from attlab.output import write_all
+    from attlab.output import ChunkWriter
 
     try:
         overrides = dict(parse_override(s) for s in args.set or [])
@@ -94,7 +94,9 @@ def _cmd_run(args) -> int:
     prog = _LazyProgress(name, enabled=sys.stderr.isatty() or not args.json)
     try:  # large batches run in member chunks (sim_core/batch.py), merged into one result
         keep = (args.record_every or "auto") if args.out else _FINAL_ONLY
-        result = run_document(document, members=args.members, seed=args.seed, progress=prog, record_every=keep)
+        writer = ChunkWriter(Path(args.out)) if args.out else None
+        result = run_document(document, members=args.members, seed=args.seed, progress=prog, record_every=keep,
+                              on_chunk=writer.add if writer else None)
     except ScenarioError as e:
         prog.close()
         print(f"error: {e}", file=sys.stderr)
@@ -103,7 +105,7 @@ def _cmd_run(args) -> int:
     summary = result.summary()
     if args.out:
         try:
-            summary["files"] = write_all(result.raw, Path(args.out))
+            summary["files"] = writer.finish(result.raw)
         except OSError as e:
             print(f"error: --out {args.out}: cannot write the results there: {e.strerror or e}", file=sys.stderr)
             return 2

@@ -26,7 +26,8 @@ import numpy as np
 
 from server.config import ServerConfig
 from server.job_request import ResolvedJob
-from server.storage import TERMINAL, Storage, npz_header, sha256_file
+from attlab.npz_stream import stream_concatenate
+from server.storage import TERMINAL, Storage, sha256_file
 
 
 @dataclass
@@ -302,32 +303,6 @@ class JobManager:
             p.unlink(missing_ok=True)
         status = "diverged" if any(m["status"] == "diverged" for m in members) else "done"
         self.storage.set_job(job_id, status=status, finished=time.time(), result_sha256=sha256_file(d / "result.npz"))
-
-
-def stream_concatenate(out: Path, parts: list[Path], keys: list[str], extra: dict[str, np.ndarray]) -> None:
-    """Write ``out`` as an NPZ whose array ``k`` is the concatenation over ``parts`` (NPZ files)
-    of their arrays ``k`` along axis 0, plus the ``extra`` arrays, reading one array of one part
-    at a time (numpy's ``.npy`` format: a header with the full shape, then the C-order data)."""
-    import zipfile
-
-    with zipfile.ZipFile(out, "w", compression=zipfile.ZIP_STORED, allowZip64=True) as zf:
-        for name, arr in extra.items():
-            with zf.open(f"{name}.npy", "w", force_zip64=True) as fh:
-                np.lib.format.write_array(fh, np.asarray(arr), allow_pickle=False)
-        for k in keys:
-            shapes, dtype = [], None
-            for p in parts:  # the headers first: the merged shape and dtype, no data read
-                with np.load(p) as z:
-                    shape_k, dtype_k = npz_header(z, k)
-                shapes.append(shape_k)
-                dtype = dtype_k if dtype is None else np.result_type(dtype, dtype_k)
-            shape = (sum(s[0] for s in shapes),) + tuple(shapes[0][1:])
-            with zf.open(f"{k}.npy", "w", force_zip64=True) as fh:
-                np.lib.format.write_array_header_2_0(fh, {"descr": np.lib.format.dtype_to_descr(np.dtype(dtype)),
-                                                          "fortran_order": False, "shape": shape})
-                for p in parts:
-                    with np.load(p) as z:
-                        fh.write(memoryview(np.ascontiguousarray(z[k], dtype=dtype)).cast("B"))
 
 
 def _stats(v: np.ndarray) -> dict:

@@ -17,6 +17,8 @@ from typing import Any, Iterable
 
 import numpy as np
 
+from attlab.npz_stream import npz_header  # noqa: F401  (the result routes read headers through it)
+
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS jobs (
     id TEXT PRIMARY KEY,
@@ -61,16 +63,6 @@ def sha256_file(path: Path) -> str:
         for block in iter(lambda: fh.read(1 << 20), b""):
             h.update(block)
     return h.hexdigest()
-
-
-def npz_header(z, key: str) -> tuple[tuple[int, ...], np.dtype]:
-    """Shape and dtype of array ``key`` of an open NPZ file (numpy's lazy ``NpzFile``), read
-    from its ``.npy`` header without reading its data."""
-    fmt = np.lib.format
-    with z.zip.open(f"{key}.npy") as fh:
-        version = fmt.read_magic(fh)
-        shape, _, dtype = (fmt.read_array_header_1_0 if version == (1, 0) else fmt.read_array_header_2_0)(fh)
-    return shape, dtype
 
 
 class CorruptResult(Exception):

@@ -74,29 +74,33 @@ def chunk_size(sim: Simulation, members: int, chunk_members: int | None = None,
 
 def run_batch(doc: dict, members: int, seed: int | None = None, source: str = "scenario",
               chunk_members: int | None = None, progress: Callable[[float], None] | None = None,
-              record_every: int | None = None) -> Result:
+              record_every: int | None = None, on_chunk: Callable[[Result], Result] | None = None) -> Result:
     """Members ``0 .. members-1`` of ``doc``, chunked; the same result as one batch, keeping
     every ``record_every``-th step (default the scenario's stride; see
     :func:`default_record_every` for what a user's Monte Carlo run keeps). A recording past
-    :data:`MAX_RESULT_BYTES` is refused (:class:`ScenarioError`) first."""
+    :data:`MAX_RESULT_BYTES` is refused (:class:`ScenarioError`) first. ``on_chunk`` sees each
+    chunk's result as it completes and returns what the run keeps of it (e.g. a writer that
+    puts the recording on disk and keeps only the final sample)."""
+    keep = on_chunk or (lambda r: r)
     probe = Simulation.from_document(doc, members=1, seed=seed, source=source, disperse=members > 1)
     per_member = record_bytes_per_member(probe, record_every=record_every)
-    check_record_size(per_member, members, probe.n_steps // kept_every(probe, record_every) + 2)
+    if on_chunk is None:  # kept in memory: the whole recording must fit
+        check_record_size(per_member, members, probe.n_steps // kept_every(probe, record_every) + 2)
     if members == 1:
-        return Simulation.from_document(doc, members=1, seed=seed, source=source).run(
-            progress=progress, record_every=record_every)
+        return keep(Simulation.from_document(doc, members=1, seed=seed, source=source).run(
+            progress=progress, record_every=record_every))
     size = chunk_size(probe, members, chunk_members, per_member=per_member)
     if size >= members:
-        return Simulation.from_document(doc, members=members, seed=seed, source=source).run(
-            progress=progress, record_every=record_every)
+        return keep(Simulation.from_document(doc, members=members, seed=seed, source=source).run(
+            progress=progress, record_every=record_every))
     t0 = time.perf_counter()
     parts: list[Result] = []
     for start in range(0, members, size):
         n = min(size, members - start)
         sim = Simulation.from_document(doc, members=n, seed=seed, member_offset=start, source=source, disperse=True)
         done = start / members
-        parts.append(sim.run(progress=None if progress is None else (lambda f, d=done, w=n / members: progress(d + f * w)),
-                             record_every=record_every))
+        parts.append(keep(sim.run(progress=None if progress is None else (lambda f, d=done, w=n / members: progress(d + f * w)),
+                                  record_every=record_every)))
     merged = Result.concatenate(parts)  # wall_time: the chunks' runs; info: with their set-up
     merged.info["wall_with_setup"] = time.perf_counter() - t0
     merged.info["chunks"] = len(parts)

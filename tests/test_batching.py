@@ -1,5 +1,7 @@
 """A batch equals its members run one by one, with dispersions and noise."""
 
+import json
+
 import numpy as np
 import pytest
 
@@ -56,3 +58,32 @@ def test_chunked_batch_is_the_same_as_one_batch(scenario_doc):
         np.testing.assert_array_equal(chunked.signals[k], v)
     for k, v in whole.metrics.items():
         np.testing.assert_array_equal(chunked.metrics[k], v)
+
+
+def test_chunks_written_to_disk_as_they_complete(scenario_doc, tmp_path):
+    """--out writes each chunk's recording and keeps only its final sample in memory; the
+    files are those of the run kept whole."""
+    from attlab.output import ChunkWriter, write_all
+    from sim_core.batch import run_batch
+
+    doc = apply_overrides(scenario_doc("demos/quadrotor_step"), {"integrator.duration": 0.5})
+    whole = run_batch(doc, 8)
+    kept = []
+    writer = ChunkWriter(tmp_path / "streamed")
+
+    def add(part):
+        kept.append(writer.add(part))
+        return kept[-1]
+
+    streamed = run_batch(doc, 8, chunk_members=3, on_chunk=add)
+    assert len(kept) == 3 and all(r.t.shape == (1,) for r in kept)  # memory held one sample a chunk
+    files = writer.finish(streamed)
+    ref = write_all(whole, tmp_path / "whole")
+    with np.load(files["npz"]) as a, np.load(ref["npz"]) as b:
+        assert sorted(a.files) == sorted(b.files) and b["q"].shape[1] > 10
+        for k in b.files:
+            np.testing.assert_array_equal(a[k], b[k], err_msg=k)
+    assert open(files["csv"]).read() == open(ref["csv"]).read()
+    sa, sb = (json.loads(open(f["summary"]).read()) for f in (files, ref))
+    assert sa["final"] == sb["final"] and sa["metrics"] == sb["metrics"]
+    assert not (tmp_path / "streamed" / ".parts").exists()
