@@ -33,6 +33,7 @@ from sim_core.integrators.rk4 import rk4_step
 from sim_core.math import euler321_from_quat, quat_angle, quat_error, quat_from_euler321
 from sim_core.streaming_metrics import MetricStream
 from sim_core.registry import component
+from sim_core.recorder import Recorder
 from sim_core.result import MemberStatus, Result
 from sim_core.scenario import Scenario, ScenarioError, member_documents, validate
 from sim_core.sensors.attitude_noise import AttitudeNoise
@@ -242,7 +243,7 @@ class Simulation:
             est = self.observer.estimate(obs_states, meas)
             if self.observer_on:
                 meas.update(est)
-                if getattr(self.observer, "needs_true_disturbance", False):  # an oracle, documented per observer
+                if self.observer.needs_true_disturbance:  # an oracle, documented per observer
                     meas["disturbance_true"] = self.disturbance(t)
         return meas, est
 
@@ -383,21 +384,13 @@ class Simulation:
         sig.update(self.plant.control_signals(aux["u_plant"]))
         for k, v in aux.get("controller_states", {}).items():
             sig[f"controller_{k}"] = v
-        law = self.controllers[self.active]
-        if hasattr(law, "signals"):  # a law's own diagnostics (sliding variables ...)
-            sig.update(law.signals(aux["meas"], self.ref, aux.get("controller_states", {})))
-        if hasattr(self.plant, "input_signals"):  # signals that need the input, e.g. seed-001's lumped d
-            sig.update(self.plant.input_signals(aux["truth"], aux["u_plant"], aux["disturbance"]))
-            if "lumped_disturbance" in sig and "disturbance_error" in sig:  # exact-derivative observer
-                sig["disturbance_hat"] = sig["lumped_disturbance"] - sig["disturbance_error"]
-                sig["disturbance_estimate_error"] = sig["disturbance_error"]
-            elif "lumped_disturbance" in sig and "disturbance_hat" in sig:
-                sig["disturbance_estimate_error"] = sig["lumped_disturbance"] - sig["disturbance_hat"]
-        if self.plant.kind == "relative_pose":
-            sig["position_error"] = sig["p"] - self.ref["p"]
-            from sim_core.math.dual_quaternion import dq_from_pose
-
-            sig["dual_part_error"] = sig["dual_part"] - dq_from_pose(self.ref["q"], self.ref["p"])[:, 4:]
+        sig.update(self.controllers[self.active].signals(aux["meas"], self.ref, aux.get("controller_states", {})))
+        sig.update(self.plant.input_signals(aux["truth"], aux["u_plant"], aux["disturbance"]))
+        if "lumped_disturbance" in sig and "disturbance_error" in sig:  # exact-derivative observer
+            sig["disturbance_hat"] = sig["lumped_disturbance"] - sig["disturbance_error"]
+            sig["disturbance_estimate_error"] = sig["disturbance_error"]
+        elif "lumped_disturbance" in sig and "disturbance_hat" in sig:
+            sig["disturbance_estimate_error"] = sig["lumped_disturbance"] - sig["disturbance_hat"]
         sig["disturbance"] = aux["disturbance"]
         if "q" in sig:
             qref = self.ref["q"] if sig["q"].ndim == 2 else self.ref["q"][:, None, :]
@@ -410,12 +403,7 @@ class Simulation:
                 sig["euler321"] = euler321_from_quat(sig["q"])
         if "euler" in sig:
             sig["euler_error"] = sig["euler"] - self.ref["euler"]
-        if hasattr(self.plant, "n_agents"):  # synchronization errors against spacecraft 1 (seed-003 P3, P4)
-            from sim_core.controllers._sync_errors import pair_errors
-
-            q_jn, w_jn = pair_errors(sig["q"], sig["omega"])
-            sig["sync_attitude_error"] = q_jn[:, :, 0, 1:]
-            sig["sync_rate_error"] = w_jn[:, :, 0, :]
+        sig.update(self.plant.derived_signals(sig, self.ref))
         return sig
 
     def _deriv_at_current(self):
@@ -554,12 +542,9 @@ class Simulation:
         keep_every = every if record_every is None else every * max(1, -(-int(record_every) // every))
         t0 = _time.perf_counter()
         k_start = self.k
-        n_keep = (self.n_steps - self.k + keep_every - 1) // keep_every + 1
+        recorder = Recorder(names, self.B, self.k, self.n_steps, keep_every)
         stream = MetricStream(self.scenario.metrics, self.t, self.n_steps * self.h)
         only = (set(names) | stream.signals()) if names is not None else None
-        buf: dict[str, np.ndarray] | None = None
-        times = np.empty(n_keep)
-        r = 0
         report_every = max(1, self.n_steps // 200)
         next_report = report_every
         frozen_sig = None
@@ -601,25 +586,13 @@ class Simulation:
                     sig = {k: v[:, None] for k, v in sig.items()}
             if sig is not None:
                 rec_t = steps * self.h
-                if buf is None:
-                    keep = names if names is not None else list(sig)
-                    missing = [n for n in keep if n not in sig]
-                    if missing:
-                        raise ScenarioError(f"record: unknown signals {missing}; available: {sorted(sig)}")
-                    buf = {n: np.empty((self.B, n_keep) + sig[n].shape[2:]) for n in keep}
+                recorder.add(steps, rec_t, sig)
                 if not in_loop:
                     try:
                         with np.errstate(all="ignore"):
                             stream.feed(rec_t, sig)
                     except KeyError as e:
                         raise ScenarioError(f"{self.scenario.name}: {e.args[0]}") from None
-                sel = (steps % keep_every == 0) | (steps >= self.n_steps)
-                R = int(sel.sum())
-                if R:
-                    for n, arr in buf.items():
-                        arr[:, r:r + R] = sig[n] if R == len(sel) else sig[n][:, sel]
-                    times[r:r + R] = rec_t[sel]
-                    r += R
             if at_end:
                 break
             if progress is not None and self.k >= next_report:
@@ -627,8 +600,7 @@ class Simulation:
                 next_report = (self.k // report_every + 1) * report_every
         if progress is not None:
             progress(1.0)
-        t = times[:r]
-        signals = {n: a[:, :r] for n, a in buf.items()}
+        t, signals = recorder.recording()
         with np.errstate(all="ignore"):
             metrics = stream.values()
         reason = self.python_reason if self.python_steps else None

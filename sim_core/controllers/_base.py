@@ -44,6 +44,10 @@ class Controller:
                 continue
             self.gains[name] = np.asarray(vals, dtype=float)
 
+    def signals(self, meas: dict[str, Array], ref: dict[str, Array], states: dict[str, Array]) -> dict[str, Array]:
+        """The law's own recorded diagnostics (sliding variables, virtual rates ...); none by default."""
+        return {}
+
     def set_gain(self, name: str, value) -> None:
         if name in self.options:
             if value not in self.options[name]:

@@ -22,6 +22,9 @@ class Observer:
     kind: ClassVar[str]
     plants: ClassVar[frozenset[str]]
     description: ClassVar[str] = ""
+    #: reads the true disturbance as an oracle (``meas["disturbance_true"]``), documented per
+    #: observer; an instance may set it from its parameters
+    needs_true_disturbance: bool = False
 
     def __init__(self, params: Sequence[BaseModel], plant):
         self.plant = plant

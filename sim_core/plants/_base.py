@@ -3,7 +3,8 @@
 A plant owns named state blocks with per-member shapes (``state_shapes``), produces their
 initial values, their time derivatives given the actuator input ``u`` (shape
 ``(B, *input_shape)``) and the disturbance ``d`` (``(B, *disturbance_shape)``), and the true
-signals that sensors measure (``truth``). States are dicts of arrays with a leading member
+signals that sensors measure (``truth``), and the recorded signals it derives
+(``control_signals``, ``input_signals``, ``derived_signals``). States are dicts of arrays with a leading member
 axis; no method loops over members.
 """
 
@@ -50,6 +51,17 @@ class Plant:
     def control_signals(self, u: Array) -> dict[str, Array]:
         """Recorded names of the actuator input (e.g. body torque)."""
         return {"torque": u}
+
+    def input_signals(self, truth: dict[str, Array], u: Array, d: Array) -> dict[str, Array]:
+        """Recorded signals that need the input and the disturbance (e.g. seed 001's lumped
+        disturbance); none by default."""
+        return {}
+
+    def derived_signals(self, sig: dict[str, Array], ref: dict[str, Array]) -> dict[str, Array]:
+        """Recorded signals this plant kind derives from the others and the reference (a
+        relative pose's position error, a formation's synchronization errors); the attitude
+        error of a quaternion plant is the Simulation's, common to all."""
+        return {}
 
     def default_allocation(self) -> Array | None:
         """Matrix from a controller's command to the actuator channels (None = identity)."""

@@ -109,3 +109,10 @@ class Formation(Plant):
     def normalize(self, s):
         s["q"] = quat_normalize(s["q"])
         return s
+
+    def derived_signals(self, sig, ref):
+        """Synchronization errors of every spacecraft against spacecraft 1 (seed-003 P3, P4)."""
+        from sim_core.controllers._sync_errors import pair_errors
+
+        q_jn, w_jn = pair_errors(sig["q"], sig["omega"])
+        return {"sync_attitude_error": q_jn[..., 0, 1:], "sync_rate_error": w_jn[..., 0, :]}

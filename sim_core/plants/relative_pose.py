@@ -151,4 +151,13 @@ class RelativePose(Plant):
         return out
 
     def control_signals(self, u):
-        return {"force": u[:, :3], "torque": u[:, 3:]}
+        return {"force": u[..., :3], "torque": u[..., 3:]}
+
+    def derived_signals(self, sig, ref):
+        """Position and dual-part errors against the reference pose (members first, then any
+        time axis)."""
+        lead = sig["p"].ndim - 1
+        r_p = ref["p"].reshape(ref["p"].shape[:1] + (1,) * (lead - 1) + ref["p"].shape[1:])
+        r_d = dq_from_pose(ref["q"], ref["p"])[:, 4:]
+        r_d = r_d.reshape(r_d.shape[:1] + (1,) * (lead - 1) + r_d.shape[1:])
+        return {"position_error": sig["p"] - r_p, "dual_part_error": sig["dual_part"] - r_d}
