@@ -39,6 +39,7 @@ from sim_core.scenario import Scenario, ScenarioError, member_documents, validat
 from sim_core.sensors.attitude_noise import AttitudeNoise
 from sim_core.sensors.rate_gyro import RateGyro
 from sim_core.state_layout import StateLayout
+from sim_core.switches import Switch, switch
 
 MAIN = "main"
 #: member-recordings per compiled segment of a run: the segment's signals are computed in one
@@ -152,6 +153,7 @@ class Simulation:
                 name, _, rest = rest.partition(".")
                 group = ("controller", name)
             self._groups.append((group, rest, sl, self.layout.blocks[k]))
+        self._switches: dict[str, Switch] | None = None  # built on first use (switch_table)
         self.limit = sc.divergence_limit
         self.timed_events = sorted(((e.t, e.path, e.value) for e in sc.events), key=lambda e: e[0])
 
@@ -426,105 +428,48 @@ class Simulation:
 
     # ------------------------------------------------------------------ switches
 
-    def switches(self) -> dict[str, Any]:
-        """Every live switch path with its current value (member 0 for per-member gains)."""
-        out: dict[str, Any] = {"controller": self.active}
+    def switch_table(self) -> dict[str, Switch]:
+        """Every live switch, by path: the controller choice, each law's gains and options, the
+        observer toggle, then what each component declares (:mod:`sim_core.switches`)."""
+        if self._switches is not None:
+            return self._switches
+        def choose(v):
+            if v not in self.controllers:
+                raise KeyError(f"unknown controller {v!r}; choices: {sorted(self.controllers)}")
+            self.active = v
+
+        table = [switch("controller", "choice", "Controller", "Controller", lambda: self.active, choose,
+                        choices=list(self.controllers))]
         for name, c in self.controllers.items():
             prefix = "controller" if name == MAIN else f"controller_options.{name}"
-            for g, v in c.gains.items():
-                out[f"{prefix}.{g}"] = v[0].tolist()
-            for g in c.options:
-                out[f"{prefix}.{g}"] = getattr(c, g)
+            table += c.switch_table(prefix, name)
         if self.observer is not None:
-            out["observer"] = self.observer_on
-        for i, n in enumerate(self.faults.names):
-            out[f"faults.{n}.enabled"] = self.faults.enabled[i]
-            out[f"faults.{n}.value"] = self.faults.value[i][0][self.faults.mask[i]].tolist()
-        if self.att_noise is not None:
-            out["sensors.attitude_noise.enabled"] = self.att_noise.enabled
-            out["sensors.attitude_noise.half_angle_deg"] = float(np.rad2deg(self.att_noise.beta))
-            out["sensors.attitude_noise.model"] = self.att_noise.model
-        if self.gyro is not None:
-            out["sensors.rate_gyro.enabled"] = self.gyro.enabled
-            out["sensors.rate_gyro.noise_std"] = self.gyro.std
-        out["disturbance.enabled"] = self.disturbance.enabled
-        if hasattr(self.plant, "adjacency"):
-            n = self.plant.n_agents
-            for i in range(n):
-                out[f"graph.reference_access.{i}"] = bool(self.plant.reference_gain[0, i] > 0)
-                for j in range(i + 1, n):
-                    out[f"graph.edge.{i}.{j}"] = float(self.plant.adjacency[0, i, j])
-        return out
+            table.append(switch("observer", "bool", "Controller", f"Observer ({self.observer.kind})",
+                                lambda: self.observer_on, lambda v: setattr(self, "observer_on", bool(v))))
+        table += self.faults.switch_table()
+        for sensor in (self.att_noise, self.gyro):
+            if sensor is not None:
+                table += sensor.switch_table()
+        table += self.disturbance.switch_table()
+        table += self.plant.switch_table()
+        self._switches = {s.spec.path: s for s in table}
+        return self._switches
+
+    def switches(self) -> dict[str, Any]:
+        """Every listed live switch path with its current value (member 0 for per-member gains)."""
+        return {p: s.get() for p, s in self.switch_table().items() if s.spec.listed}
 
     def set_switch(self, path: str, value: Any) -> None:
         """Change a switch now; recorded as an event ``(t, path, value)``."""
-        parts = path.split(".")
+        sw = self.switch_table().get(path)
         try:
-            self._apply_switch(parts, value)
+            if sw is None:
+                raise KeyError(_unknown_switch(self, path, self.switch_table()))
+            sw.set(value)
         except (KeyError, ValueError, IndexError, TypeError) as e:
             msg = e.args[0] if e.args else str(e)
             raise ValueError(f"switch {path!r}: {msg}") from None
         self.events.append((self.t, path, value))
-
-    def _apply_switch(self, parts: list[str], value: Any) -> None:
-        head = parts[0]
-        if head == "controller" and len(parts) == 1:
-            if value not in self.controllers:
-                raise KeyError(f"unknown controller {value!r}; choices: {sorted(self.controllers)}")
-            self.active = value
-        elif head == "controller" and len(parts) == 2:
-            self.controllers[MAIN].set_gain(parts[1], value)
-        elif head == "controller_options" and len(parts) == 3:
-            if parts[1] not in self.controllers:
-                raise KeyError(f"unknown controller {parts[1]!r}")
-            self.controllers[parts[1]].set_gain(parts[2], value)
-        elif head == "observer" and len(parts) == 1:
-            if self.observer is None:
-                raise KeyError("this scenario has no observer")
-            self.observer_on = bool(value)
-        elif head == "faults" and len(parts) == 3:
-            if parts[2] == "enabled":
-                self.faults.set_enabled(parts[1], bool(value))
-            elif parts[2] == "value":
-                self.faults.set_value(parts[1], value)
-            elif parts[2] == "onset":
-                self.faults.onset[self.faults.index(parts[1])] = float(value)
-            else:
-                raise KeyError("fault switches are enabled, value, onset")
-        elif head == "sensors" and len(parts) == 3:
-            sensor = {"attitude_noise": self.att_noise, "rate_gyro": self.gyro}.get(parts[1])
-            if sensor is None:
-                raise KeyError(f"no sensor {parts[1]!r} in this scenario")
-            if parts[2] == "enabled":
-                sensor.enabled = bool(value)
-            elif parts[2] == "model" and sensor is self.att_noise:
-                if value not in ("cone", "rotation"):
-                    raise ValueError(f"noise model {value!r}: expected 'cone' or 'rotation'")
-                sensor.model = value
-            elif parts[2] == "half_angle_deg" and sensor is self.att_noise:
-                sensor.beta = float(np.deg2rad(_finite(value)))
-            elif parts[2] == "noise_std" and sensor is self.gyro:
-                sensor.std = _finite(value)
-            else:
-                raise KeyError(f"unknown sensor switch {parts[2]!r}")
-        elif head == "disturbance" and parts[1:] == ["enabled"]:
-            self.disturbance.enabled = bool(value)
-        elif head == "graph" and hasattr(self.plant, "adjacency"):
-            n = self.plant.n_agents
-            if parts[1] == "edge" and len(parts) == 4:
-                i, j = int(parts[2]), int(parts[3])
-                if not (0 <= i < n and 0 <= j < n and i != j):
-                    raise IndexError(f"no edge {i}-{j} among {n} agents")
-                self.plant.adjacency[:, i, j] = self.plant.adjacency[:, j, i] = _finite(value)
-            elif parts[1] == "reference_access" and len(parts) == 3:
-                i = int(parts[2])
-                if not 0 <= i < n:
-                    raise IndexError(f"no agent {i}")
-                self.plant.reference_gain[:, i] = 1.0 if value else 0.0
-            else:
-                raise KeyError("graph switches are graph.edge.I.J and graph.reference_access.I")
-        else:
-            raise KeyError("unknown switch; see Simulation.switches() for the list")
 
     # ------------------------------------------------------------------ run
 
@@ -630,8 +575,27 @@ class Simulation:
         return aux if rec else None
 
 
-def _finite(v: Any) -> float:
-    f = float(v)
-    if not np.isfinite(f):
-        raise ValueError(f"expected a finite number, got {v!r}")
-    return f
+def _unknown_switch(sim: "Simulation", path: str, table: dict[str, Switch]) -> str:
+    """Why ``path`` is no switch, naming what is near it."""
+    parts = path.split(".")
+    head = parts[0]
+    if head == "observer":
+        return "this scenario has no observer"
+    if head == "faults" and len(parts) == 3:
+        if parts[1] not in sim.faults.names:
+            return f"no fault named {parts[1]!r}; known: {sim.faults.names}"
+        return "fault switches are enabled, value, onset"
+    if head in ("controller", "controller_options") and len(parts) in (2, 3):
+        name = MAIN if head == "controller" else parts[1]
+        if name not in sim.controllers:
+            return f"unknown controller {name!r}"
+        law = sim.controllers[name]
+        return f"controller {law.kind!r} has no gain {parts[-1]!r}; gains: {sorted(law.gains)}"
+    if head == "sensors":
+        known = sorted({p.split(".")[1] for p in table if p.startswith("sensors.")})
+        if len(parts) < 2 or parts[1] not in known:
+            return f"no sensor {parts[1] if len(parts) > 1 else ''!r} in this scenario"
+        return f"unknown sensor switch {parts[-1]!r}"
+    if head == "graph":
+        return "graph switches are graph.edge.I.J and graph.reference_access.I (I < J, agents of this formation)"
+    return "unknown switch; see Simulation.switches() for the list"

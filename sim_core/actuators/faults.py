@@ -89,6 +89,29 @@ class FaultSet:
         v = np.broadcast_to(np.asarray(value, dtype=float), (self.shape[-1],)) if np.ndim(value) <= 1 else value
         self.value[k] = np.where(self.mask[k], v, 0.0) * np.ones_like(self.value[k])
 
+    def switch_table(self) -> list:
+        """Per fault: ``faults.<name>.enabled``, ``.value`` (the faulty channels' values of
+        member 0; a loss of effectiveness between 0 and 1) and ``.onset`` (settable, not listed)."""
+        from sim_core.switches import finite, switch
+
+        out = []
+        for i, n in enumerate(self.names):
+            p, kind = f"faults.{n}", self.kind[i]
+            out.append(switch(p + ".enabled", "bool", "Faults", f"{n} ({kind})", lambda i=i: self.enabled[i],
+                              lambda v, n=n: self.set_enabled(n, bool(v))))
+            if kind != "outage":
+                lo, hi = (0.0, 1.0) if kind == "loss_of_effectiveness" else (-2.0, 2.0)
+                out.append(switch(p + ".value", "vector", "Faults", f"{n} value",
+                                  lambda i=i: self.value[i][0][self.mask[i]].tolist(),
+                                  lambda v, n=n: self.set_value(n, v), low=lo, high=hi))
+            else:
+                out.append(switch(p + ".value", "vector", "Faults", f"{n} value",
+                                  lambda i=i: self.value[i][0][self.mask[i]].tolist(),
+                                  lambda v, n=n: self.set_value(n, v)))
+            out.append(switch(p + ".onset", "number", "Faults", f"{n} onset (s)", lambda i=i: self.onset[i],
+                              lambda v, i=i: self.onset.__setitem__(i, finite(v)), listed=False))
+        return out
+
     def active(self, t: float) -> list[int]:
         return [k for k in range(len(self.names)) if self.enabled[k] and self.onset[k] <= t < self.end[k]]
 

@@ -48,6 +48,28 @@ class Controller:
         """The law's own recorded diagnostics (sliding variables, virtual rates ...); none by default."""
         return {}
 
+    def switch_table(self, prefix: str, label: str) -> list:
+        """This law's live switches under ``prefix`` (``controller`` or
+        ``controller_options.<name>``): each gain (member 0's value shown; a slider from 0 to
+        four times it) and each text option."""
+        from sim_core.switches import switch
+
+        out = []
+        for g, v in self.gains.items():
+            first = v[0]
+            if first.ndim == 0:
+                hi = max(1.0, abs(float(first)) * 4.0)
+                spec = {"low": 0.0, "high": hi}
+                kind = "number"
+            else:
+                spec, kind = {}, "vector"
+            out.append(switch(f"{prefix}.{g}", kind, "Controller", f"{label}.{g}",
+                              lambda g=g: self.gains[g][0].tolist(), lambda v, g=g: self.set_gain(g, v), **spec))
+        for g, choices in self.options.items():
+            out.append(switch(f"{prefix}.{g}", "choice", "Controller", f"{label}.{g}", lambda g=g: getattr(self, g),
+                              lambda v, g=g: self.set_gain(g, v), choices=list(choices)))
+        return out
+
     def set_gain(self, name: str, value) -> None:
         if name in self.options:
             if value not in self.options[name]:

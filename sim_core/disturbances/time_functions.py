@@ -176,6 +176,13 @@ class Disturbance:
             self.terms.append(cls([m.terms[k] for m in members], size))
         self.B = len(members)
 
+    def switch_table(self) -> list:
+        """``disturbance.enabled``."""
+        from sim_core.switches import switch
+
+        return [switch("disturbance.enabled", "bool", "Noise and disturbance", "disturbance", lambda: self.enabled,
+                       lambda v: setattr(self, "enabled", bool(v)))]
+
     def __call__(self, t: float) -> np.ndarray:
         out = np.zeros((self.B, self.size))
         if not self.enabled:

@@ -63,6 +63,10 @@ class Plant:
         error of a quaternion plant is the Simulation's, common to all."""
         return {}
 
+    def switch_table(self) -> list:
+        """This plant's live switches (a formation's graph links); none by default."""
+        return []
+
     def default_allocation(self) -> Array | None:
         """Matrix from a controller's command to the actuator channels (None = identity)."""
         return None

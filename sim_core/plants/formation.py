@@ -116,3 +116,25 @@ class Formation(Plant):
 
         q_jn, w_jn = pair_errors(sig["q"], sig["omega"])
         return {"sync_attitude_error": q_jn[..., 0, 1:], "sync_rate_error": w_jn[..., 0, :]}
+
+    def switch_table(self):
+        """``graph.edge.I.J`` (the weight of the undirected link between spacecraft I and J,
+        0 to cut it) and ``graph.reference_access.I`` (whether spacecraft I sees the reference)."""
+        from sim_core.switches import finite, switch
+
+        def set_edge(i, j, v):
+            self.adjacency[:, i, j] = self.adjacency[:, j, i] = finite(v)
+
+        def set_access(i, v):
+            self.reference_gain[:, i] = 1.0 if v else 0.0
+
+        n = self.n_agents
+        out = []
+        for i in range(n):
+            out.append(switch(f"graph.reference_access.{i}", "bool", "Graph links", f"SC{i + 1} sees the reference",
+                              lambda i=i: bool(self.reference_gain[0, i] > 0), lambda v, i=i: set_access(i, v)))
+            out += [switch(f"graph.edge.{i}.{j}", "link", "Graph links", f"link SC{i + 1}-SC{j + 1}",
+                           lambda i=i, j=j: float(self.adjacency[0, i, j]), lambda v, i=i, j=j: set_edge(i, j, v),
+                           low=0.0, high=max(1.0, float(self.adjacency[0, i, j])))
+                    for j in range(i + 1, n)]
+        return out

@@ -75,3 +75,23 @@ class AttitudeNoise:
         e2 = _cap_direction(u[..., 0], u[..., 1], self.beta, e)
         out = np.concatenate([qc[..., :1], s * e2], -1)
         return np.where(safe, out, qc)
+
+    def switch_table(self) -> list:
+        """``sensors.attitude_noise.enabled``, ``.half_angle_deg`` and ``.model``."""
+        from sim_core.switches import finite, switch
+
+        def set_model(v):
+            if v not in ("cone", "rotation"):
+                raise ValueError(f"noise model {v!r}: expected 'cone' or 'rotation'")
+            self.model = v
+
+        p = "sensors.attitude_noise"
+        return [
+            switch(p + ".enabled", "bool", "Noise and disturbance", "attitude noise", lambda: self.enabled,
+                   lambda v: setattr(self, "enabled", bool(v))),
+            switch(p + ".half_angle_deg", "number", "Noise and disturbance", "noise half-angle (deg)",
+                   lambda: float(np.rad2deg(self.beta)), lambda v: setattr(self, "beta", float(np.deg2rad(finite(v)))),
+                   low=0.0, high=1.0),
+            switch(p + ".model", "choice", "Noise and disturbance", "noise model", lambda: self.model, set_model,
+                   choices=["cone", "rotation"]),
+        ]

@@ -37,3 +37,15 @@ class RateGyro:
         if not self.enabled:
             return w
         return w + self.bias + self.std * z
+
+    def switch_table(self) -> list:
+        """``sensors.rate_gyro.enabled`` and ``.noise_std``."""
+        from sim_core.switches import finite, switch
+
+        p = "sensors.rate_gyro"
+        return [
+            switch(p + ".enabled", "bool", "Noise and disturbance", "rate gyro", lambda: self.enabled,
+                   lambda v: setattr(self, "enabled", bool(v))),
+            switch(p + ".noise_std", "number", "Noise and disturbance", "gyro noise std (rad/s)", lambda: self.std,
+                   lambda v: setattr(self, "std", finite(v)), low=0.0, high=max(0.01, 4.0 * self.std)),
+        ]
