@@ -12,9 +12,7 @@ from __future__ import annotations
 from types import ModuleType
 from typing import TYPE_CHECKING
 
-import numpy as np
-
-from sim_core.loops import rigid_spacecraft
+from sim_core.loops import Segment, rigid_spacecraft
 
 if TYPE_CHECKING:
     from sim_core.simulation import Simulation
@@ -35,9 +33,9 @@ def not_covered(sim: "Simulation") -> str | None:
     return loop.not_covered(sim)
 
 
-def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, dict] | None:
-    """Run ``n`` covered steps of ``sim``; with ``record``, the recording steps and their
-    stage-1 signals."""
+def advance(sim: "Simulation", n: int, record: bool) -> Segment:
+    """Run ``n`` covered steps of ``sim``; with ``record``, the segment carries the recording
+    steps and their stage-1 signals. ``sim`` is read, never written: the caller applies it."""
     return LOOPS[sim.plant.kind].advance(sim, n, record)
 
 
@@ -49,7 +47,7 @@ def metrics_in_loop(sim: "Simulation", stream) -> bool:
     return bool(hook is not None and hook(sim, stream))
 
 
-def advance_with_metrics(sim: "Simulation", n: int, keep_every: int, stream) -> tuple[np.ndarray, dict]:
+def advance_with_metrics(sim: "Simulation", n: int, keep_every: int, stream) -> Segment:
     """Run ``n`` covered steps, sampling the metrics into ``stream`` in the loop and keeping
     every ``keep_every``-th step's stage-1 signals."""
     return LOOPS[sim.plant.kind].advance_with_metrics(sim, n, keep_every, stream)

@@ -30,6 +30,7 @@ from sim_core.actuators.faults import FaultSet
 from sim_core.disturbances.time_functions import Disturbance
 from sim_core.integrators.reference import solve_ivp_step
 from sim_core.integrators.rk4 import rk4_step
+from sim_core.loops import Segment
 from sim_core.math import euler321_from_quat, quat_angle, quat_error, quat_from_euler321
 from sim_core.streaming_metrics import MetricStream
 from sim_core.registry import component
@@ -311,6 +312,17 @@ class Simulation:
             return 0
         return min(limit, self._steps_before_next_event())
 
+    def _apply(self, seg: Segment) -> tuple[np.ndarray | None, dict | None]:
+        """Take a compiled segment's outputs as this simulation's state; its recording."""
+        self.x = seg.x
+        self._held.update(seg.held)
+        for b, col, t in seg.diverged:
+            self.status[b] = MemberStatus("diverged", self.layout.block_of(col), t)
+        self.frozen = seg.frozen
+        self.k += seg.n
+        self.t = self.k * self.h
+        return seg.steps, seg.aux
+
     def _step_once(self) -> dict[str, Any]:
         self._apply_due_events()
         plant_s, lag, obs_s, ctrl_s = self._split(self.x)
@@ -355,7 +367,7 @@ class Simulation:
         while self.k < end:
             m = self._compiled_segment(end - self.k)
             if m > 0:
-                compiled_loop.advance(self, m, record=False)
+                self._apply(compiled_loop.advance(self, m, record=False))
             else:
                 self._step_once()
 
@@ -515,9 +527,9 @@ class Simulation:
                     keep_every if (can := compiled_loop.metrics_in_loop(self, stream)) else every)))) > 0:
                 in_loop = can
                 if in_loop:
-                    steps, rec_aux = compiled_loop.advance_with_metrics(self, m, keep_every, stream)
+                    steps, rec_aux = self._apply(compiled_loop.advance_with_metrics(self, m, keep_every, stream))
                 else:
-                    steps, rec_aux = compiled_loop.advance(self, m, record=True)
+                    steps, rec_aux = self._apply(compiled_loop.advance(self, m, record=True))
                 sig = None
                 if len(steps):
                     with np.errstate(all="ignore"):

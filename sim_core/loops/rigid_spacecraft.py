@@ -39,7 +39,7 @@ from sim_core.math.compiled import kernel
 from sim_core.math.functions import clip_scalar
 from sim_core.math.quaternion import quat_angle_of, quat_error_into, quat_normalize_into
 from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
-from sim_core.result import MemberStatus
+from sim_core.loops import Segment
 from sim_core.streaming_metrics import N_ACC, N_PAR, MetricStream, metric_sample
 
 if TYPE_CHECKING:
@@ -107,13 +107,13 @@ def _metric_codes(stream: MetricStream | None) -> tuple[np.ndarray, np.ndarray, 
     return sig, mode, comp
 
 
-def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, dict] | None:
-    """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
-    indices and their stage-1 signals (:func:`recorded_aux`)."""
+def advance(sim: "Simulation", n: int, record: bool) -> Segment:
+    """Run ``n`` steps of ``sim`` compiled; with ``record``, the segment carries the recording
+    steps' indices and their stage-1 signals (:func:`recorded_aux`)."""
     return _advance(sim, n, sim.record_every if record else 0, None)
 
 
-def advance_with_metrics(sim: "Simulation", n: int, keep_every: int, stream: MetricStream) -> tuple[np.ndarray, dict]:
+def advance_with_metrics(sim: "Simulation", n: int, keep_every: int, stream: MetricStream) -> Segment:
     """Run ``n`` steps, sampling ``stream``'s metrics every ``record_every``-th step inside the
     loop and keeping every ``keep_every``-th step's stage-1 signals."""
     return _advance(sim, n, keep_every, stream)
@@ -151,14 +151,9 @@ def _advance(sim: "Simulation", n: int, rec_every: int, stream: MetricStream | N
     shared = (n, sim.k, sim.ctrl_every or 0, LAWS[law.kind], A, lim, D, n_ch, sim.h, float(sim.limit), rec_every,
               m_every, kinds, pars, m_sig, m_mode, m_comp)
     _run_split(B, per_member, shared)
-    sim.x = x
-    sim._held["u_cmd"] = u_held
-    for b in np.flatnonzero(div_step >= 0):
-        sim.status[b] = MemberStatus("diverged", sim.layout.block_of(int(div_col[b])), float((div_step[b] + 1) * sim.h))
-    sim.frozen = frozen
-    sim.k += n
-    sim.t = sim.k * sim.h
-    return (rec_steps, recorded_aux(sim, rec_x, rec_u)) if rec_every else None
+    diverged = [(int(b), int(div_col[b]), float((div_step[b] + 1) * sim.h)) for b in np.flatnonzero(div_step >= 0)]
+    return Segment(n, x, frozen, {"u_cmd": u_held}, diverged,
+                   rec_steps if rec_every else None, recorded_aux(sim, rec_x, rec_u) if rec_every else None)
 
 
 def _run_split(B: int, per_member: tuple, shared: tuple) -> None:
