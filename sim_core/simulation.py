@@ -27,6 +27,7 @@ import numpy as np
 from sim_core import compiled_loop
 from sim_core.actuators.chain import ActuatorChain
 from sim_core.actuators.faults import FaultSet
+from sim_core.controllers._base import BuildContext
 from sim_core.disturbances.time_functions import Disturbance
 from sim_core.integrators.reference import solve_ivp_step
 from sim_core.integrators.rk4 import rk4_step
@@ -107,27 +108,24 @@ class Simulation:
     def _build(self, scs: list[Scenario]) -> None:
         sc = scs[0]
         self.plant = component("plant", sc.plant.kind)([s.plant for s in scs])
-        self.controllers = {MAIN: component("controller", sc.controller.kind)([s.controller for s in scs], self.plant)}
-        for name, c in sc.controller_options.items():
-            self.controllers[name] = component("controller", c.kind)(
-                [s.controller_options[name] for s in scs], self.plant
-            )
-        self.observer = None
-        if sc.observer is not None:
-            self.observer = component("observer", sc.observer.kind)([s.observer for s in scs], self.plant)
-        cmd_size = self.controllers[MAIN].command_shape[-1]
+        self.ref = self._reference(scs)
+        cmd_size = component("controller", sc.controller.kind).command_shape_for(self.plant)[-1]
         # the chain needs the channel shape for faults; build it with a placeholder first
         probe = ActuatorChain(sc.actuators, self.plant, FaultSet([[]] * self.B, (1,)), cmd_size)
         self.faults = FaultSet([s.faults for s in scs], probe.channel_shape)
         self.chain = ActuatorChain(sc.actuators, self.plant, self.faults, cmd_size)
-        for c in self.controllers.values():
-            c.distribution = self.chain.D  # the nominal D (never the faults) for laws that use ‖D‖
+        context = BuildContext(reference=self.ref, distribution=self.chain.D)
+        self.controllers = {MAIN: component("controller", sc.controller.kind)(
+            [s.controller for s in scs], self.plant, context=context)}
+        for name, c in sc.controller_options.items():
+            self.controllers[name] = component("controller", c.kind)(
+                [s.controller_options[name] for s in scs], self.plant, context=context)
+        self.observer = None
+        if sc.observer is not None:
+            self.observer = component("observer", sc.observer.kind)([s.observer for s in scs], self.plant)
         self.att_noise = AttitudeNoise(sc.sensors.attitude_noise) if sc.sensors.attitude_noise else None
         self.gyro = RateGyro(sc.sensors.rate_gyro) if sc.sensors.rate_gyro else None
         self.disturbance = Disturbance([s.disturbance for s in scs], self.plant.disturbance_shape[-1])
-        self.ref = self._reference(scs)
-        for c in self.controllers.values():
-            c.reference = self.ref
         integ = sc.integrator
         self.h = integ.step
         self.n_steps = integ.n_steps

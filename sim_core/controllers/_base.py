@@ -11,12 +11,23 @@ their ``derivative``.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from typing import ClassVar, Sequence
 
 import numpy as np
 from pydantic import BaseModel
 
 Array = np.ndarray
+
+
+@dataclass(frozen=True)
+class BuildContext:
+    """What a law is built with besides its parameters and plant: the scenario's reference
+    and the actuator chain's nominal distribution matrix (never the faults), for laws that
+    use ‖D‖."""
+
+    reference: dict[str, Array] = field(default_factory=dict)
+    distribution: Array | None = None
 
 
 class Controller:
@@ -28,12 +39,13 @@ class Controller:
     #: text parameters that may be switched live, with their allowed values
     options: ClassVar[dict[str, tuple[str, ...]]] = {}
 
-    def __init__(self, params: Sequence[BaseModel], plant):
+    def __init__(self, params: Sequence[BaseModel], plant, context: "BuildContext | None" = None):
         self.plant = plant
-        #: the nominal actuator distribution matrix, set by the Simulation (None = identity)
-        self.distribution: np.ndarray | None = None
-        #: the scenario's reference (same dict as passed to ``command``), set by the Simulation
-        self.reference: dict[str, Array] = {}
+        context = context or BuildContext()
+        #: the nominal actuator distribution matrix, from the actuator chain (None = identity)
+        self.distribution: np.ndarray | None = context.distribution
+        #: the scenario's reference (same dict as passed to ``command``)
+        self.reference: dict[str, Array] = context.reference
         self.gains: dict[str, Array] = {}
         for name, field in type(params[0]).model_fields.items():
             if name == "kind":
@@ -86,9 +98,15 @@ class Controller:
         v = self.gains[name]
         return v.reshape(v.shape + (1,) * (trailing - (v.ndim - 1)))
 
+    @classmethod
+    def command_shape_for(cls, plant) -> tuple[int, ...]:
+        """The command's per-member shape for ``plant`` (known before a law is built, so the
+        actuator chain can be built first): a torque per body by default."""
+        return plant.input_shape[:-1] + (3,)
+
     @property
     def command_shape(self) -> tuple[int, ...]:
-        return self.plant.input_shape[:-1] + (3,)
+        return type(self).command_shape_for(self.plant)
 
     def state_shapes(self) -> dict[str, tuple[int, ...]]:
         return {}

@@ -72,8 +72,8 @@ class ADTStandin(Controller):
     plants = frozenset({"relative_pose"})
     description = "stand-in for Dong et al. 2016's ADT baseline (Ref. [16]): adaptive mass-inertia and disturbance estimates (ours)"
 
-    @property
-    def command_shape(self) -> tuple[int, ...]:
+    @classmethod
+    def command_shape_for(cls, plant) -> tuple[int, ...]:
         return (6,)
 
     def state_shapes(self) -> dict[str, tuple[int, ...]]:

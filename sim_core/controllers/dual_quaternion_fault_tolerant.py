@@ -66,8 +66,8 @@ class DualQuaternionFaultTolerant(Controller):
     plants = frozenset({"relative_pose"})
     description = "Dong, Hu & Ma 2016 dual-quaternion finite-time fault-tolerant law (DFF), eqs. (28)-(32)"
 
-    @property
-    def command_shape(self):
+    @classmethod
+    def command_shape_for(cls, plant) -> tuple[int, ...]:
         return (6,)
 
     def state_shapes(self):

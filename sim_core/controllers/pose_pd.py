@@ -33,8 +33,8 @@ class PosePD(Controller):
     plants = frozenset({"relative_pose"})
     description = "dual-quaternion PD on position and attitude (stand-in baseline)"
 
-    @property
-    def command_shape(self):
+    @classmethod
+    def command_shape_for(cls, plant) -> tuple[int, ...]:
         return (6,)
 
     def command(self, t, meas, ref, states):

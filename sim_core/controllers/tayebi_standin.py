@@ -81,8 +81,8 @@ class AbdessameudTayebiStandin(_AuxiliaryQuaternion):
     plants = frozenset({"formation"})
     description = "STAND-IN for Abdessameud & Tayebi 2009 formation law (B1 reconstruction); not the published law"
 
-    def __init__(self, params, plant):
-        super().__init__(params, plant)
+    def __init__(self, params, plant, context=None):
+        super().__init__(params, plant, context)
         self.agent_shape = (plant.n_agents,)
 
     def _dq(self, meas, ref):
