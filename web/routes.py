@@ -1,12 +1,12 @@
 """Pages and live-session endpoints: the gallery at ``/``, live and presenter views,
 share links ``/s/{id}``, reproduction reports, ``/api/live/...`` and the WebSocket API
-``/ws/live/{session}`` (JSON commands in, state frames out)."""
+``/ws/live/{session}`` (JSON commands in, state frames out). The pages are the templates of
+``web/templates/`` (:mod:`web.pages`)."""
 
 from __future__ import annotations
 
 import asyncio
 import copy
-import html
 import json
 import re
 import threading
@@ -22,15 +22,11 @@ from server.job_request import RequestError, resolve_document, validate_doc, val
 from server.origin import origin_allowed
 from server.sharing import canonical_json, share_id
 from sim_core.scenario import read_document
+from web.pages import render
 from web.session_manager import LabFull
 from web.viser_proxy import cookie_name
 
 router = APIRouter()
-STYLE = ("<style>body{font-family:system-ui,sans-serif;margin:0;background:#f6f7f9}header{padding:8px 16px;background:#1d2b3a;"
-         "color:#fff}a{color:#2463b8}main{padding:12px 16px}.card{background:#fff;border:1px solid #dde;border-radius:6px;"
-         "padding:10px 14px;margin:8px 0}.live{display:flex;height:calc(100vh - 48px)}iframe{flex:1;border:0}"
-         "aside{width:300px;overflow:auto;padding:8px 12px;background:#fff;border-left:1px solid #dde;font-size:13px}"
-         "code{word-break:break-all}</style>")
 
 
 def _manager(request) -> Any:
@@ -40,29 +36,13 @@ def _manager(request) -> Any:
 # ------------------------------------------------------------------------------ gallery
 
 @router.get("/", response_class=HTMLResponse, include_in_schema=False)
-def gallery() -> str:
+def gallery() -> HTMLResponse:
     groups: dict[str, list] = {}
     for e in catalog.entries():
-        groups.setdefault(e.id.split("/")[0], []).append(e)
-    parts = [f"<!doctype html><meta charset='utf-8'><title>Attitude Lab</title>{STYLE}",
-             "<header><b>Attitude Lab</b> · spacecraft and quadrotor attitude control, live · "
-             "<a style='color:#9cf' href='/docs'>REST API</a></header><main>",
-             f"<form method='post' action='/live/new'><input type='hidden' name='scenario' "
-             f"value='{catalog.DEFAULT_SCENARIO}'><button id='open-default' type='submit'>Start here: "
-             f"{html.escape(catalog.DEFAULT_SCENARIO)} live</button></form>"]
-    for group, items in groups.items():
-        parts.append(f"<h2>{html.escape(group)}</h2>")
-        for e in items:
-            doc = read_document(e.path)
-            report = (f" · <a href='/reports/{html.escape(group)}/index.html'>reproduction report</a>"
-                      if doc.get("claims") else "")
-            parts.append(f"<div class='card scenario' data-id='{html.escape(e.id)}'><b>{html.escape(e.id)}</b> "
-                         f"<span>{html.escape(e.description)}</span><br>"
-                         f"<form method='post' action='/live/new' style='display:inline'>"
-                         f"<input type='hidden' name='scenario' value='{html.escape(e.id)}'>"
-                         f"<button class='open' type='submit'>open live</button></form>{report}</div>")
-    parts.append("</main>")
-    return "\n".join(parts)
+        doc = read_document(e.path)
+        groups.setdefault(e.id.split("/")[0], []).append(
+            {"id": e.id, "description": e.description, "report": bool(doc.get("claims"))})
+    return render("gallery.html", groups=groups, default=catalog.DEFAULT_SCENARIO)
 
 
 # ------------------------------------------------------------------------------ sessions
@@ -74,28 +54,22 @@ def _check_origin(request: Request) -> None:
         raise HTTPException(403, f"sessions are opened from the lab's own pages, not from {request.headers.get('origin')}")
 
 
-def _start_page(title: str, action: str, fields: dict[str, str], text: str) -> str:
-    inputs = "".join(f"<input type='hidden' name='{html.escape(k)}' value='{html.escape(v)}'>" for k, v in fields.items())
-    return (f"<!doctype html><meta charset='utf-8'><title>Attitude Lab · {html.escape(title)}</title>{STYLE}"
-            f"<header><a style='color:#9cf' href='/'>Attitude Lab</a></header><main><h1>{html.escape(title)}</h1>"
-            f"<p>{html.escape(text)}</p><form method='post' action='{html.escape(action)}'>{inputs}"
-            "<button id='start' type='submit'>Start the live session</button></form></main>")
+def _start_page(title: str, action: str, fields: dict[str, str], text: str) -> HTMLResponse:
+    return render("start.html", title=title, action=action, fields=fields, text=text)
 
 
 def _start(request: Request, doc: dict, seed: Optional[int]):
     try:
         s = _manager(request).create(doc, seed, owner=request.client.host if request.client else "")
     except LabFull as e:
-        return HTMLResponse(f"<!doctype html><meta charset='utf-8'>{STYLE}<main><h1>The lab is full</h1>"
-                            f"<p>{html.escape(str(e))}</p><p><a href='/'>back to the gallery</a></p></main>",
-                            status_code=503)
+        return render("message.html", status_code=503, title="The lab is full", text=str(e))
     except ValueError as e:
         raise HTTPException(422, str(e)) from None
     return RedirectResponse(f"/live/{s.id}?token={s.token}", status_code=303)
 
 
 @router.get("/live/new", response_class=HTMLResponse, include_in_schema=False)
-def live_new_page(scenario: str, variant: Optional[str] = None, seed: Optional[int] = None) -> str:
+def live_new_page(scenario: str, variant: Optional[str] = None, seed: Optional[int] = None) -> HTMLResponse:
     """A link opens a page with a button; only the button's POST starts a session."""
     resolve_document(scenario, variant, {})  # 422 for an unknown scenario or variant
     fields = {"scenario": scenario, **({"variant": variant} if variant else {}), **({"seed": str(seed)} if seed is not None else {})}
@@ -137,7 +111,7 @@ def _share_document(request: Request, sid: str) -> tuple[dict, Optional[int]]:
 
 
 @router.get("/s/{sid}", response_class=HTMLResponse, include_in_schema=False)
-def open_share_page(sid: str, request: Request) -> str:
+def open_share_page(sid: str, request: Request) -> HTMLResponse:
     doc, _ = _share_document(request, sid)
     return _start_page(f"shared run of {doc.get('name', 'a scenario')}", f"/s/{sid}", {},
                        f"Replays the shared run: the same scenario, seed and timeline of {len(doc['events'])} events.")
@@ -150,37 +124,9 @@ def open_share(sid: str, request: Request):
     return _start(request, doc, seed)
 
 
-def _page(request: Request, s, control: bool) -> str:
-    token = f"&token={s.token}" if control else ""
-    viewer = f"/live/{s.id}/viser/{'control' if control else 'view'}/"
-    presenter = f"/live/{s.id}/view"
-    extra = ("<p><button id='share-btn'>Share this run</button> <code id='share-url'></code></p>"
-             f"<p>Presenter link (watch only): <a id='presenter' href='{presenter}'>{presenter}</a></p>") if control else \
-        "<p><i>Presenter view: watching only.</i></p>"
-    return f"""<!doctype html><meta charset='utf-8'><title>Attitude Lab · live</title>{STYLE}
-<header><a style='color:#9cf' href='/'>Attitude Lab</a> · live session <code>{s.id}</code> · <span id='status'>starting</span></header>
-<div class='live'><iframe id='viewer' src='{viewer}'></iframe><aside>{extra}
-<p id='ended' style='color:#b00'></p><h4>Event timeline</h4><ol id='timeline'></ol></aside></div>
-<script>
-const sid = {json.dumps(s.id)}, q = {json.dumps(token)};
-async function poll() {{
-  try {{
-    const r = await fetch('/api/live/' + sid); const j = await r.json();
-    document.getElementById('status').textContent = j.alive ? `${{j.status}} · t = ${{j.t.toFixed(2)}} s` : 'ended';
-    document.getElementById('ended').textContent = j.alive ? '' : ('Session ended: ' + j.ended);
-    const ol = document.getElementById('timeline'); ol.innerHTML = '';
-    for (const e of j.events) {{ const li = document.createElement('li'); li.className = 'event';
-      li.textContent = `t=${{e.t.toFixed(2)}} ${{e.path}} = ${{JSON.stringify(e.value)}}`; ol.appendChild(li); }}
-  }} catch (e) {{}}
-  setTimeout(poll, 500);
-}}
-poll();
-const b = document.getElementById('share-btn');
-if (b) b.onclick = async () => {{
-  const r = await fetch('/api/live/' + sid + '/share?' + q.slice(1), {{method: 'POST'}}); const j = await r.json();
-  document.getElementById('share-url').textContent = location.origin + j.url;
-}};
-</script>"""
+def _page(request: Request, s, control: bool) -> HTMLResponse:
+    return render("live.html", sid=s.id, control=control, token_query=f"&token={s.token}" if control else "",
+                  viewer=f"/live/{s.id}/viser/{'control' if control else 'view'}/", presenter=f"/live/{s.id}/view")
 
 
 def _session(request_or_ws, sid: str):
@@ -200,7 +146,7 @@ def live_page(sid: str, request: Request, token: Optional[str] = None):
     s = _session(request, sid)
     if token != s.token:
         return RedirectResponse(f"/live/{sid}/view", status_code=303)
-    page = HTMLResponse(_page(request, s, control=True))
+    page = _page(request, s, control=True)
     # the control view's websocket goes through the lab's proxy, which reads the token here
     page.set_cookie(cookie_name(sid), s.token, path=f"/live/{sid}/", httponly=True, samesite="strict")
     return page

@@ -6,11 +6,12 @@ import asyncio
 import csv
 import io
 import json
-from typing import Optional
+from typing import Annotated, Optional
 
 import numpy as np
 from fastapi import APIRouter, HTTPException, Query, Request, WebSocket, WebSocketDisconnect
 from fastapi.responses import JSONResponse, Response, StreamingResponse
+from pydantic import BaseModel, Field
 
 from server.job_request import RequestError, resolve
 from server.models import ErrorResponse, JobAccepted, JobInfo, JobRequest
@@ -185,3 +186,287 @@ def job_result(job_id: str, request: Request, format: Optional[str] = Query(None
         for k in range(len(t)):
             w.writerow([m, repr(float(t[k]))] + [repr(float(arrays[s][(m, k) + ix])) for s, ix, _ in cols])
     return Response(out.getvalue(), media_type="text/csv")
+
+
+# ------------------------------------------------------------------------------ digest
+# What the job page draws, summarised on the server: a histogram per metric, the p5/p50/p95
+# envelope of each recorded signal component over time, the sweep curve and the claims. Its
+# cost is bounded before any data is read: the time axis is sampled (the merged result is an
+# uncompressed NPZ, so only the sampled rows are read), and the values read and the answer's
+# size are checked against ``max_response_bytes`` first.
+
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+MAX_COMPONENTS = 16  # envelopes per signal (a formation's many agents: the first 16)
+MAX_SERIES = 96  # envelopes in one digest
+
+
+class MetricHistogram(BaseModel):
+    name: str
+    edges: list[FiniteFloat] = Field(description="bin edges, one more than counts (empty when no value is finite)")
+    counts: list[int]
+    non_finite: int = Field(description="members whose value is NaN or infinite (not in any bin)")
+    p5: Optional[FiniteFloat]
+    p50: Optional[FiniteFloat]
+    p95: Optional[FiniteFloat]
+
+
+class SignalEnvelope(BaseModel):
+    signal: str
+    component: str = Field(description="the component's index, e.g. '2' or '1_0' ('' for a scalar signal)")
+    p5: list[Optional[FiniteFloat]] = Field(description="per sample of t; null where no member is finite")
+    p50: list[Optional[FiniteFloat]]
+    p95: list[Optional[FiniteFloat]]
+
+
+class SweepMetric(BaseModel):
+    mean: list[Optional[FiniteFloat]]
+    p5: list[Optional[FiniteFloat]]
+    p50: list[Optional[FiniteFloat]]
+    p95: list[Optional[FiniteFloat]]
+
+
+class SweepCurve(BaseModel):
+    paths: list[str]
+    x: Optional[list[FiniteFloat]] = Field(description="the swept value of each point, for a sweep over one numeric path")
+    labels: list[str] = Field(description="each point's values, as text")
+    metrics: dict[str, SweepMetric]
+
+
+class ClaimDigest(BaseModel):
+    id: str
+    kind: str
+    quote: str
+    metric: str
+    test: str
+    measured: Optional[FiniteFloat]
+    measured_text: Optional[str] = Field(description="'never' / '-inf' for an infinite measurement")
+    status: str = Field(description="holds | FAILED | mismatch | NOW-HOLDS, or not-run when this job cannot tell")
+    note: Optional[str] = None
+
+
+class JobDigest(BaseModel):
+    id: str
+    scenario: str
+    status: str
+    members: int
+    t: list[FiniteFloat] = Field(description="the sampled times of the envelopes")
+    histograms: list[MetricHistogram]
+    envelopes: list[SignalEnvelope]
+    components_omitted: dict[str, int] = Field(default={}, description="signal -> components left out (too many)")
+    sweep: Optional[SweepCurve] = None
+    claims: list[ClaimDigest] = []
+    claims_note: Optional[str] = None
+
+
+def _opt(v) -> Optional[float]:
+    v = float(v)
+    return v if np.isfinite(v) else None
+
+
+def _opts(a) -> list[Optional[float]]:
+    return [_opt(v) for v in np.asarray(a, dtype=float).ravel()]
+
+
+def _stored_array(z, key: str):
+    """A read-only memory map of array ``key`` of an NPZ written uncompressed (the merged
+    result is), so that reading a few time samples reads only those; None otherwise."""
+    import struct
+    import zipfile
+
+    fmt = np.lib.format
+    info = z.zip.getinfo(f"{key}.npy")
+    path = getattr(z.zip, "filename", None)
+    if info.compress_type != zipfile.ZIP_STORED or not path:
+        return None
+    with open(path, "rb") as fh:
+        fh.seek(info.header_offset)
+        local = fh.read(30)
+        if local[:4] != b"PK\x03\x04":
+            return None
+        name_len, extra_len = struct.unpack("<HH", local[26:30])
+        fh.seek(info.header_offset + 30 + name_len + extra_len)
+        version = fmt.read_magic(fh)
+        shape, fortran, dtype = (fmt.read_array_header_1_0 if version == (1, 0) else fmt.read_array_header_2_0)(fh)
+        offset = fh.tell()
+    if dtype.hasobject or int(np.prod(shape, dtype=np.int64)) == 0:
+        return None
+    return np.memmap(path, dtype=dtype, mode="r", offset=offset, shape=shape, order="F" if fortran else "C")
+
+
+def _percentiles(a: np.ndarray, axis: int = 0) -> np.ndarray:
+    """p5, p50, p95 along ``axis`` over the finite values (NaN where there are none)."""
+    import warnings
+
+    a = np.asarray(a, dtype=float)
+    a = np.where(np.isfinite(a), a, np.nan)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN slices give NaN, reported as null
+        return np.nanpercentile(a, [5, 50, 95], axis=axis)
+
+
+def _histogram(name: str, v: np.ndarray, bins: int) -> MetricHistogram:
+    v = np.asarray(v, dtype=float).ravel()
+    fin = v[np.isfinite(v)]
+    if not fin.size:
+        return MetricHistogram(name=name, edges=[], counts=[], non_finite=int(v.size), p5=None, p50=None, p95=None)
+    lo, hi = float(fin.min()), float(fin.max())
+    with np.errstate(over="ignore", invalid="ignore"):
+        counts, edges = np.histogram(fin, bins=bins if hi > lo else 1)
+    if not np.all(np.isfinite(edges)):  # a span past the float range: one bin
+        counts, edges = np.asarray([fin.size]), np.asarray([lo, hi])
+    p = np.percentile(fin, [5, 50, 95])
+    return MetricHistogram(name=name, edges=edges.tolist(), counts=counts.astype(int).tolist(),
+                           non_finite=int(v.size - fin.size), p5=_opt(p[0]), p50=_opt(p[1]), p95=_opt(p[2]))
+
+
+def _sweep_curve(points: list[dict], metrics: dict[str, np.ndarray], point_of: np.ndarray) -> SweepCurve:
+    paths = list(dict.fromkeys(k for p in points for k in p))
+    if len(paths) == 1 and all(isinstance(p[paths[0]], (int, float)) and not isinstance(p[paths[0]], bool)
+                               and np.isfinite(p[paths[0]]) for p in points):
+        x = [float(p[paths[0]]) for p in points]
+    else:
+        x = None
+    labels = [", ".join(f"{k}={json.dumps(v)}" for k, v in p.items()) for p in points]
+    out = {}
+    for name, v in metrics.items():
+        v = np.asarray(v, dtype=float)
+        cols = {"mean": [], "p5": [], "p50": [], "p95": []}
+        for i in range(len(points)):
+            fin = v[(point_of == i) & np.isfinite(v)]
+            if fin.size:
+                p = np.percentile(fin, [5, 50, 95])
+                vals = (fin.mean(), *p)
+            else:
+                vals = (np.nan,) * 4
+            for k, val in zip(cols, vals):
+                cols[k].append(_opt(val))
+        out[name] = SweepMetric(**cols)
+    return SweepCurve(paths=paths, x=x, labels=labels, metrics=out)
+
+
+def _claims(doc: dict, variant: Optional[str], metrics: dict[str, np.ndarray], sweep: bool):
+    """The scenario's claims, measured on this job's members where the job ran every variant
+    a claim names (a claim comparing two variants needs a job of each: ``attlab verify``)."""
+    import math
+    from types import SimpleNamespace
+
+    from attlab.claims import claim_test
+    from sim_core.claims import holds, parse_metric, status_of, value
+    from sim_core.scenario import ScenarioError, validate
+
+    if not doc.get("claims"):
+        return [], None
+    try:
+        sc = validate(doc, "job")
+    except ScenarioError:
+        return [], None
+    results = {variant: SimpleNamespace(metrics=metrics)}
+    rows = []
+    for c in sc.claims:
+        row = dict(id=c.id, kind=c.kind, quote=c.quote, metric=c.metric, test=claim_test(c), measured=None,
+                   measured_text=None, status="not-run")
+        try:
+            needed = list(dict.fromkeys(v for v, _ in parse_metric(c.metric)[0]))
+        except ScenarioError as e:
+            rows.append(ClaimDigest(**row, note=str(e)))
+            continue
+        missing = [v for v in needed if v != variant]
+        if sweep:
+            row["note"] = "not measured on a sweep: submit one job without a sweep"
+        elif missing:
+            row["note"] = "needs a run of variant " + ", ".join(repr(v) if v else "(base)" for v in missing)
+        else:
+            try:
+                m = value(results, c.metric, c.member, c.aggregate)
+            except (ScenarioError, IndexError, KeyError, ZeroDivisionError) as e:
+                row["note"] = f"cannot be measured on this job: {type(e).__name__}: {e}"
+            else:
+                held = bool(holds(c.relation, m, c.reference, c.tolerance))
+                row["status"] = status_of(c.kind, held)
+                if math.isinf(m):
+                    row["measured_text"] = "never" if m > 0 else "-inf"
+                else:
+                    row["measured"] = _opt(m)
+        rows.append(ClaimDigest(**row))
+    note = ("measured on this job's run (its members, seed, overrides and dispersions as submitted); "
+            "`attlab verify` runs each claim under the paper's conditions")
+    return rows, note
+
+
+@router.get("/{job_id}/digest", response_model=JobDigest,
+            responses={404: {"model": ErrorResponse}, 409: {"model": ErrorResponse}, 413: {"model": ErrorResponse}})
+def job_digest(job_id: str, request: Request,
+               bins: int = Query(20, ge=1, le=200, description="histogram bins per metric"),
+               samples: int = Query(200, ge=2, le=1000, description="time samples of each envelope"),
+               signals: Optional[str] = Query(None, description="comma-separated signal names (default: all)")) -> JobDigest:
+    """A bounded summary of a finished job for drawing: histograms of its metrics, p5/p50/p95
+    envelopes of its signals over time, its sweep curve, and its scenario's claims."""
+    row = _row(request, job_id)
+    if row["status"] not in ("done", "diverged"):
+        raise HTTPException(409, f"job {job_id} is {row['status']}; results exist once it is done")
+    storage = request.app.state.storage
+    with storage.open_result(job_id, row["result_sha256"]) as z:
+        return _digest(request, row, z, bins, samples, signals)
+
+
+def _digest(request: Request, row, z, bins: int, samples: int, signals: Optional[str]) -> JobDigest:
+    job_id = row["id"]
+    storage = request.app.state.storage
+    limit = request.app.state.config.limits.max_response_bytes
+    names = sorted(k[len("signal__"):] for k in z.files if k.startswith("signal__"))
+    chosen = names if not signals else list(dict.fromkeys(s.strip() for s in signals.split(",") if s.strip()))
+    unknown = [s for s in chosen if s not in names]
+    if unknown:
+        raise RequestError(422, [{"path": "signals", "message": f"unknown signals {unknown}; recorded: {names}"}])
+    t_all = z["t"]
+    n_t = len(t_all)
+    t_idx = np.unique(np.linspace(0, n_t - 1, min(samples, n_t)).round().astype(np.int64)) if n_t else np.zeros(0, np.int64)
+    n_members = int(z["point"].shape[0])
+    # the plan and its cost, from the arrays' headers only
+    plan, omitted, series, read = [], {}, 0, 0
+    for s in chosen:
+        shape, _ = npz_header(z, f"signal__{s}")
+        comps = list(np.ndindex(*shape[2:])) if len(shape) > 2 else [()]
+        if len(shape) < 2 or shape[0] != n_members or shape[1] != n_t:  # not (members, time, ...): not drawn
+            omitted[s] = len(comps)
+            continue
+        room = max(0, min(MAX_COMPONENTS, MAX_SERIES - series))
+        if len(comps) > room:
+            omitted[s] = len(comps) - room
+            comps = comps[:room]
+        if not comps:
+            continue
+        series += len(comps)
+        stored = _stored_array(z, f"signal__{s}") is not None
+        per_member = int(np.prod(shape[2:], dtype=np.int64)) if len(shape) > 2 else 1
+        read += n_members * per_member * (len(t_idx) if stored else n_t) * 8
+        plan.append((s, comps))
+    metric_keys = sorted(k for k in z.files if k.startswith("metric__"))
+    read += n_members * len(metric_keys) * 8
+    answer = 24 * (series * 3 * len(t_idx) + len(t_idx) + len(metric_keys) * (2 * bins + 8))
+    if read > limit or answer > limit:
+        raise RequestError(413, [{"path": "samples", "message":
+                                  f"the digest would read about {read / 1e6:.3g} MB and answer {answer / 1e6:.3g} MB "
+                                  f"({n_members} members); at most {limit / 1e6:.3g} MB: ask for fewer samples or signals"}])
+    metrics = {k[len("metric__"):]: np.asarray(z[k], dtype=float) for k in metric_keys}
+    envelopes = []
+    for s, comps in plan:
+        arr = _stored_array(z, f"signal__{s}")
+        sampled = (arr[:, t_idx] if arr is not None else z[f"signal__{s}"][:, t_idx]) if len(t_idx) else np.zeros((n_members, 0))
+        pct = _percentiles(sampled, axis=0)  # (3, samples, ...)
+        for ix in comps:
+            sel = (slice(None), slice(None)) + ix
+            envelopes.append(SignalEnvelope(signal=s, component="_".join(map(str, ix)),
+                                            p5=_opts(pct[sel][0]), p50=_opts(pct[sel][1]), p95=_opts(pct[sel][2])))
+        del arr, sampled
+    spec = json.loads((storage.job_dir(job_id) / "spec.json").read_text())
+    points = spec.get("points") or [{}]
+    is_sweep = len(points) > 1 or points != [{}]
+    point_of = np.asarray(z["point"], dtype=np.int64)
+    req = json.loads(row["request"])
+    claims, note = _claims(spec["doc"], req.get("variant"), metrics, is_sweep)
+    return JobDigest(id=job_id, scenario=row["scenario"], status=row["status"], members=n_members,
+                     t=[float(v) for v in t_all[t_idx]],
+                     histograms=[_histogram(k, v, bins) for k, v in metrics.items()], envelopes=envelopes,
+                     components_omitted=omitted, sweep=_sweep_curve(points, metrics, point_of) if is_sweep else None,
+                     claims=claims, claims_note=note)
