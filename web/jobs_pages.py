@@ -10,7 +10,7 @@ from typing import Optional
 from fastapi import APIRouter, HTTPException, Request
 from fastapi.responses import HTMLResponse
 
-from attlab import catalog
+from sim_core import catalog
 from sim_core.scenario import ScenarioError, read_document
 from web.pages import render
 
