@@ -9,7 +9,7 @@ import asyncio
 import copy
 import json
 import re
-import threading
+import html
 from pathlib import Path
 from typing import Any, Optional
 
@@ -22,6 +22,7 @@ from server.job_request import RequestError, resolve_document, validate_doc, val
 from server.origin import origin_allowed
 from server.sharing import canonical_json, share_id
 from sim_core.scenario import read_document
+from web.report_builder import ReportBuilder
 from web.pages import render
 from web.session_manager import LabFull
 from web.viser_proxy import cookie_name
@@ -270,21 +271,35 @@ async def live_ws(websocket: WebSocket, sid: str, token: Optional[str] = None):
 
 # ------------------------------------------------------------------------------ reports
 
-_report_lock = threading.Lock()
 _REPORT_FILE = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,120}")
+
+
+def _reports(request: Request) -> ReportBuilder:
+    st = request.app.state
+    if getattr(st, "reports", None) is None:
+        st.reports = ReportBuilder(Path(st.config.data_dir) / "reports")
+    return st.reports
 
 
 @router.get("/reports/{paper}/{name}", include_in_schema=False)
 def report_file(paper: str, name: str, request: Request):
-    from attlab.report import write_report
-
+    """A file of the paper's report; while the report is being built (in the background,
+    :mod:`web.report_builder`), its index says so and refreshes itself."""
     if paper not in catalog.papers() or not _REPORT_FILE.fullmatch(name):
         raise HTTPException(404, "no such report")
-    out = Path(request.app.state.config.data_dir) / "reports" / paper
-    with _report_lock:
-        if not (out / "index.html").exists():
-            write_report(paper, out)
-    path = out / name
+    builder = _reports(request)
+    state = builder.status(paper)
+    if state != "ready":
+        if name != "index.html":
+            raise HTTPException(404, "the report is not built yet")
+        failed = state.startswith("failed")
+        body = (f"<!doctype html><meta charset='utf-8'>{'' if failed else '<meta http-equiv=refresh content=5>'}"
+                f"<title>{html.escape(paper)} report</title><p id=report-status>{html.escape(paper)}: "
+                + (html.escape(state) + " (reload to try again)" if failed else
+                   "the reproduction report is being built (every claim is run); this page reloads itself")
+                + "</p>")
+        return HTMLResponse(body, status_code=500 if failed else 202)
+    path = builder.folder(paper) / name
     if not path.is_file():
         raise HTTPException(404, "no such file")
     return FileResponse(path)
