@@ -8,6 +8,8 @@ from __future__ import annotations
 from typing import Any, Callable
 
 SPEEDS = ["0.1", "0.25", "0.5", "1", "2", "5", "10", "25", "50", "100"]
+OFF = "off"
+MEMBERS = [OFF, "10", "25", "50", "100"]
 
 
 class ControlPanel:
@@ -91,7 +93,46 @@ class ControlPanel:
                     self.handles[p] = self._on(gui.add_checkbox(label, bool(sw[p])),
                                                lambda v, p=p: self.command({"cmd": "set", "path": p,
                                                                             "value": (1.0 if v else 0.0) if "edge" in p else v}))
+        with gui.add_folder("Compare and Monte Carlo"):
+            # a second run of the same scenario, seed, faults and events with another controller
+            # (or the same law with other gains), drawn as a ghost; and a live Monte Carlo cloud
+            self.compare = self._on(gui.add_dropdown("Compare with", [OFF] + list(sim.controllers), initial_value=OFF),
+                                    lambda v: self._compare())
+            self.compare_gains = self._on(gui.add_text("Compare gains (JSON)", initial_value=""),
+                                          lambda v: self._compare() if self.compare.value != OFF else None)
+            self.members = self._on(gui.add_dropdown("Monte Carlo members", MEMBERS, initial_value=OFF),
+                                    lambda v: self.command({"cmd": "ensemble", "members": 0 if v == OFF else int(v)}))
+            self.lab_note = gui.add_markdown("")
         self.share = gui.add_markdown("")
+
+    def _compare(self) -> None:
+        import json
+
+        name = self.compare.value
+        text = self.compare_gains.value.strip()
+        try:
+            gains = json.loads(text) if text else {}
+        except ValueError:
+            self.lab_note.content = "compare gains: expected a JSON object such as {\"kp\": 20}"
+            return
+        reply = self.command({"cmd": "compare", "controller": None if name == OFF else name,
+                              "gains": gains if name != OFF else {}})
+        self.lab_note.content = "" if reply.get("ok") else f"**{reply.get('error')}**"
+
+    def sync_lab(self, compare: str | None, members: int) -> None:
+        """Show the comparison's controller and the ensemble's size (after API commands)."""
+        self._syncing = True
+        try:
+            c = OFF if compare is None else compare
+            if self.compare.value != c:
+                self.compare.value = c
+            m = OFF if not members else str(members)
+            if m not in self.members.options:
+                self.members.options = list(self.members.options) + [m]
+            if self.members.value != m:
+                self.members.value = m
+        finally:
+            self._syncing = False
 
     def sync(self) -> None:
         """Show the simulation's current switch values (after WebSocket commands or a reset)."""

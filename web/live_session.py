@@ -4,10 +4,18 @@ driven by commands from the panel or from the session manager's pipe (the WebSoc
 Both Viser servers listen on loopback behind the session key (:mod:`web.viser_gate`): the
 lab server's token-checked proxy is the only way in.
 
-Commands (JSON): ``{"cmd": "set", "path": P, "value": V}`` (any Simulation switch),
-``play``, ``pause``, ``toggle``, ``step`` (``n``), ``reset``, ``speed`` (``value``, 0.1-100),
-``snapshot``. Frames sent back: ``{"type": "frame", t, status, playing, speed, events,
-signals: {...member 0...}, clients}``, never with a non-finite number.
+Commands: the typed union of :mod:`web.commands` (``set``, ``play``, ``pause``, ``toggle``,
+``step``, ``reset``, ``speed``, ``snapshot``, ``compare``, ``ensemble``). Frames sent back:
+``{"type": "frame", t, status, playing, speed, events, signals: {...member 0...}, clients}``,
+never with a non-finite number; with a comparison on also ``compare: {controller, gains,
+status, signals, ghost}``, with an ensemble ``ensemble: {members, median, p5, p95, cloud}``.
+
+A comparison is a second Simulation of the same document and seed whose controller is the
+chosen option (with the chosen gains), an ensemble one batched Simulation of N dispersed
+members; both step in lock-step with the main run (to its step count after every advance),
+and every switch set on the main run is set on them too, except that the comparison keeps
+its controller (and its chosen gains). Starting or stopping either is a ``lab.`` event of
+the session's timeline (:mod:`web.commands`), applied again at its time by a replay.
 """
 
 from __future__ import annotations
@@ -15,14 +23,19 @@ from __future__ import annotations
 import threading
 import time
 import traceback
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+
+from web.commands import (Compare, CommandError, Ensemble, Pause, Play, Reset, Set, Snapshot, Speed, Step, Toggle,
+                          lab_command, parse_command, split_events)
 
 FRAME_HZ = 30.0
 MAX_STEPS_PER_TICK = 5000
 STEP_CHUNK = 16  # steps between checks of the budget
 TICK_BUDGET = 0.025  # s of simulation per 1/30 s frame at most
+#: every signal a frame may carry (each plant kind's view carries those of its kind)
 FRAME_SIGNALS = ("q", "omega", "wheel_speed", "euler", "p", "v", "torque", "force", "rotor_thrust", "command",
                  "actuator_before_faults", "actuator_output", "attitude_error_angle", "omega_hat", "omega_error",
                  "euler_rate", "disturbance_hat", "filter_error")
@@ -33,12 +46,40 @@ def _finite_list(a) -> Any:
     return np.where(np.isfinite(a), a, 0.0).tolist()
 
 
+def _step_of(t: float, h: float) -> int:
+    """The first step whose time reaches ``t`` (where a Simulation applies an event at ``t``)."""
+    k = int(np.ceil((t - 1e-9) / h - 1e-12))
+    while k * h < t - 1e-9:
+        k += 1
+    while k > 0 and (k - 1) * h >= t - 1e-9:
+        k -= 1
+    return max(k, 0)
+
+
+@dataclass
+class Follower:
+    """A run stepped in lock-step with the main one: the comparison or the ensemble."""
+
+    sim: Any
+    controller: str | None = None  # the comparison's controller
+    gains: dict = field(default_factory=dict)
+    members: int = 0  # the ensemble's
+    keep: set = field(default_factory=set)  # switch paths of the main run not set on this one
+
+
 class LiveSession:
     def __init__(self, doc: dict, seed: int | None, conn=None):
         from attlab.api import simulation
+        from web.scenes import view_for
 
-        self.doc, self.seed, self.conn = doc, seed, conn
-        self.sim = simulation(doc, seed=seed)
+        sim_events, lab_events = split_events(doc.get("events") or [])
+        #: the Simulation's document (the timeline's lab events are the session's to apply)
+        self.doc = dict(doc, events=sim_events)
+        self.seed, self.conn = seed, conn
+        self.sim = simulation(self.doc, seed=seed)
+        self.view = view_for(self.sim)
+        self.lab_timeline = sorted(((float(e.get("t", 0.0)), str(e["path"]), e.get("value")) for e in lab_events),
+                                   key=lambda e: e[0])
         self.lock = threading.RLock()
         self.playing = True
         self.speed = 1.0
@@ -46,6 +87,14 @@ class LiveSession:
         self.status = "running"
         self.errors: list[str] = []  # timed events that did not apply (the session goes on)
         self.stop = threading.Event()
+        self.compare: Follower | None = None
+        self.ensemble: Follower | None = None
+        self._restart_timeline()
+
+    def _restart_timeline(self) -> None:
+        self.user_events: list[tuple[float, str, Any]] = []  # switches set by commands, in order
+        self.lab_events: list[tuple[float, str, Any]] = []  # lab events applied, in order
+        self._lab_i = 0
 
     # ---------------------------------------------------------------- viser
 
@@ -57,10 +106,9 @@ class LiveSession:
 
         from web.control_panel import ControlPanel
         from web.plots import LivePlots
-        from web.scenes import scene_for
 
         install(key)
-        S = scene_for(self.sim)
+        S = self.view.scene
         self.servers = []
         self.scenes = []
         self.plots = []
@@ -86,64 +134,181 @@ class LiveSession:
 
     # ---------------------------------------------------------------- commands
 
-    def command(self, msg: dict) -> dict:
+    def command(self, msg: Any) -> dict:
         with self.lock:
             try:
-                cmd = msg.get("cmd")
-                if cmd == "set":
-                    self.sim.set_switch(str(msg["path"]), msg.get("value"))
-                    if hasattr(self, "panel"):
-                        self.panel.sync()
-                elif cmd == "play":
-                    self.playing = True
-                elif cmd == "pause":
-                    self.playing = False
-                elif cmd == "toggle":
-                    self.playing = not self.playing
-                elif cmd == "step":
-                    n = int(msg.get("n", 1))
-                    if not 1 <= n <= 100_000:
-                        raise ValueError("step: n must be 1..100000")
-                    self.playing = False
-                    self._advance(n)
-                elif cmd == "reset":
-                    self.sim.reset()
-                    self.acc = 0.0
-                    self.status = "running"
-                    for p in getattr(self, "plots", []):
-                        p.reset()
-                    if hasattr(self, "panel"):
-                        self.panel.sync()
-                elif cmd == "speed":
-                    v = float(msg["value"])
-                    if not (0.1 <= v <= 100.0):
-                        raise ValueError("speed: expected 0.1 to 100 (times real time)")
-                    self.speed = v
-                elif cmd == "snapshot":
-                    pass
-                else:
-                    raise ValueError(f"unknown command {cmd!r}; commands: set, play, pause, toggle, step, reset, speed, snapshot")
+                c = parse_command(msg)
+            except CommandError as e:
+                return e.reply()
+            try:
+                self._apply(c)
                 return {"ok": True, "frame": self.frame()}
+            except CommandError as e:
+                return e.reply()
             except (ValueError, KeyError, TypeError) as e:
                 return {"ok": False, "error": str(e.args[0] if e.args else e)}
+
+    def _apply(self, c) -> None:
+        if isinstance(c, Set):
+            self._set(c.path, c.value)
+        elif isinstance(c, Play):
+            self.playing = True
+        elif isinstance(c, Pause):
+            self.playing = False
+        elif isinstance(c, Toggle):
+            self.playing = not self.playing
+        elif isinstance(c, Step):
+            self.playing = False
+            self._advance(c.n)
+        elif isinstance(c, Reset):
+            self._reset()
+        elif isinstance(c, Speed):
+            self.speed = c.value
+        elif isinstance(c, Snapshot):
+            pass
+        elif isinstance(c, (Compare, Ensemble)):
+            self._lab(c)
+
+    def _set(self, path: str, value: Any) -> None:
+        self.sim.set_switch(path, value)
+        self.user_events.append((self.sim.t, path, value))
+        for name, f in (("compare", self.compare), ("ensemble", self.ensemble)):
+            if f is not None and path not in f.keep:
+                try:
+                    f.sim.set_switch(path, value)
+                except ValueError as e:
+                    self.errors.append(f"t = {self.sim.t:.3f} s, {name} run: {e}")
+        if hasattr(self, "panel"):
+            self.panel.sync()
+
+    def _reset(self) -> None:
+        self.sim.reset()
+        self.acc = 0.0
+        self.status = "running"
+        self._restart_timeline()
+        for p in getattr(self, "plots", []):
+            p.reset()
+        # a comparison or an ensemble on stays on: rebuilt from t = 0, an event of the new timeline
+        if self.compare is not None:
+            self._lab(Compare(cmd="compare", controller=self.compare.controller, gains=self.compare.gains))
+        if self.ensemble is not None:
+            self._lab(Ensemble(cmd="ensemble", members=self.ensemble.members))
+        if hasattr(self, "panel"):
+            self.panel.sync()
+
+    # ---------------------------------------------------------------- comparison and ensemble
+
+    def _follower_doc(self, skip) -> dict:
+        """The main document with the switches set so far by commands as timed events (minus
+        the paths in ``skip``): a new run stepped to now passes through the same timeline."""
+        events = [e for e in self.doc["events"] if e["path"] not in skip]
+        events += [{"t": t, "path": p, "value": v} for t, p, v in self.user_events if p not in skip]
+        return dict(self.doc, events=sorted(events, key=lambda e: e["t"]))
+
+    def _build_compare(self, c: Compare) -> Follower:
+        from sim_core.simulation import MAIN, Simulation
+
+        if c.controller not in self.sim.controllers:
+            raise CommandError(f"compare.controller: unknown controller {c.controller!r}; choices: "
+                               f"{sorted(self.sim.controllers)}", "controller")
+        prefix = "controller" if c.controller == MAIN else f"controller_options.{c.controller}"
+        keep = {"controller"} | {f"{prefix}.{g}" for g in c.gains}
+        sim = Simulation.from_document(self._follower_doc(keep), seed=self.sim.seed, source="compare")
+        sim.set_switch("controller", c.controller)
+        for g, v in c.gains.items():
+            try:
+                sim.set_switch(f"{prefix}.{g}", v)
+            except ValueError as e:
+                raise CommandError(f"compare.gains.{g}: {e}", f"gains.{g}") from None
+        return Follower(sim, controller=c.controller, gains=dict(c.gains), keep=keep)
+
+    def _build_ensemble(self, members: int) -> Follower:
+        from sim_core.simulation import Simulation
+
+        sim = Simulation.from_document(self._follower_doc(set()), members=members, seed=self.sim.seed, disperse=True,
+                                       source="ensemble")
+        return Follower(sim, members=members)
+
+    def _lab(self, c) -> None:
+        """Start, change or stop the comparison or the ensemble now (an event of the timeline)."""
+        if isinstance(c, Compare):
+            f = None if c.controller is None else self._build_compare(c)
+            self._catch_up(f, "compare")
+            self.compare = f
+            self.lab_events.append((self.sim.t, "lab.compare", c.event_value()))
+        else:
+            n = c.members or 0
+            f = self._build_ensemble(n) if n else None
+            self._catch_up(f, "ensemble")
+            self.ensemble = f
+            self.lab_events.append((self.sim.t, "lab.ensemble", n))
+        if hasattr(self, "panel"):  # the plots and scenes follow at the next frame (render)
+            self.panel.sync_lab(*self._mode())
+
+    def _mode(self) -> tuple[str | None, int]:
+        return (None if self.compare is None else self.compare.controller,
+                0 if self.ensemble is None else self.ensemble.members)
+
+    def _catch_up(self, f: Follower | None, name: str) -> None:
+        if f is None:
+            return
+        while f.sim.k < self.sim.k:
+            k = f.sim.k
+            try:
+                f.sim.step(self.sim.k - f.sim.k)
+            except ValueError as e:
+                self.errors.append(f"t = {f.sim.t:.3f} s, {name} run: {e}")
+            if f.sim.k == k:
+                break
+
+    def _follow(self) -> None:
+        for name, f in (("compare", self.compare), ("ensemble", self.ensemble)):
+            self._catch_up(f, name)
+
+    def _apply_due_lab_events(self) -> None:
+        while self._lab_i < len(self.lab_timeline) and _step_of(self.lab_timeline[self._lab_i][0], self.sim.h) <= self.sim.k:
+            t, path, value = self.lab_timeline[self._lab_i]
+            self._lab_i += 1
+            try:
+                self._lab(lab_command(path, value))
+            except (ValueError, KeyError, TypeError) as e:
+                self.errors.append(f"t = {self.sim.t:.3f} s: {path}: {e}")
+                self.playing = False
+
+    def _next_lab_step(self) -> int | None:
+        if self._lab_i >= len(self.lab_timeline):
+            return None
+        return _step_of(self.lab_timeline[self._lab_i][0], self.sim.h)
 
     # ---------------------------------------------------------------- stepping
 
     def _advance(self, n: int) -> float:
-        k0 = self.sim.k
-        try:
-            self.sim.step(n)
-        except ValueError as e:  # a timed event that does not apply: reported, skipped, paused
-            self.errors.append(f"t = {self.sim.t:.3f} s: {e}")
-            self.playing = False
-            return (self.sim.k - k0) * self.sim.h
-        if self.sim.k >= self.sim.n_steps:
+        sim = self.sim
+        k0 = sim.k
+        end = min(sim.k + n, sim.n_steps)
+        while True:
+            self._apply_due_lab_events()
+            if sim.k >= end:
+                break
+            m = end - sim.k
+            nxt = self._next_lab_step()
+            if nxt is not None and nxt > sim.k:
+                m = min(m, nxt - sim.k)
+            try:
+                sim.step(m)
+            except ValueError as e:  # a timed event that does not apply: reported, skipped, paused
+                self.errors.append(f"t = {sim.t:.3f} s: {e}")
+                self.playing = False
+                self._follow()
+                return (sim.k - k0) * sim.h
+            self._follow()
+        if sim.k >= sim.n_steps:
             self.status = "finished"
             self.playing = False
-        if any(m.status == "diverged" for m in self.sim.status):
+        if any(m.status == "diverged" for m in sim.status):
             self.status = "diverged"
             self.playing = False
-        return (self.sim.k - k0) * self.sim.h
+        return (sim.k - k0) * sim.h
 
     def tick(self, wall_dt: float) -> float:
         """Advance by the wall time elapsed (times the speed), within a compute budget per
@@ -163,10 +328,31 @@ class LiveSession:
             self.acc = min(self.acc - done * self.sim.h, self.sim.h * MAX_STEPS_PER_TICK)
             return dt_sim
 
-    def frame(self, sig: dict | None = None) -> dict:
-        sig = self.sim.signals_now() if sig is None else sig
+    # ---------------------------------------------------------------- frames
+
+    def signals(self) -> tuple[dict, dict | None, dict | None]:
+        """The signals now of the main run, the comparison and the ensemble (None when off)."""
+        with self.lock:
+            sig = self.sim.signals_now()
+            with np.errstate(all="ignore"):
+                sig_c = None if self.compare is None else self.compare.sim.signals_now()
+                sig_e = None if self.ensemble is None else self.ensemble.sim.signals_now()
+        return sig, sig_c, sig_e
+
+    def timeline(self) -> list[dict]:
+        """The main run's switch events and the lab events, in time order."""
+        ev = [(t, p, v) for t, p, v in self.sim.events] + list(self.lab_events)
+        return [{"t": t, "path": p, "value": v} for t, p, v in sorted(ev, key=lambda e: e[0])]
+
+    def _chart_signals(self, sig: dict) -> list[str]:
+        return list(dict.fromkeys(name for _, name, _ in self.view.charts(self.sim) if name in sig))
+
+    def frame(self, sig: dict | None = None, sig_c: dict | None = None, sig_e: dict | None = None) -> dict:
+        if sig is None:
+            sig, sig_c, sig_e = self.signals()
         m = self.sim.status[0]
-        return {
+        names = [k for k in self.view.frame_signals if k in sig]
+        out = {
             "type": "frame",
             "t": self.sim.t,
             "step": self.sim.k,
@@ -175,23 +361,63 @@ class LiveSession:
             "playing": self.playing,
             "speed": self.speed,
             "diverged": None if m.status != "diverged" else {"signal": m.signal, "time": m.time},
-            "events": [{"t": t, "path": p, "value": v} for t, p, v in self.sim.events],
+            "events": self.timeline(),
             "errors": list(self.errors),
             "switches": self.sim.switches(),
-            "signals": {k: _finite_list(sig[k][0]) for k in FRAME_SIGNALS if k in sig},
+            "signals": {k: _finite_list(sig[k][0]) for k in names},
             "clients": self.clients(),
         }
+        scene = (getattr(self, "scenes", None) or [None])[0]
+        if self.compare is not None and sig_c is not None:
+            cm = self.compare.sim.status[0]
+            out["compare"] = {
+                "controller": self.compare.controller, "gains": self.compare.gains,
+                "status": cm.status, "step": self.compare.sim.k,
+                "signals": {k: _finite_list(sig_c[k][0]) for k in names if k in sig_c},
+                # the ghost's node in the control view's Viser scene, once drawn there
+                "ghost": scene.GHOST_NODE if scene is not None and scene.ghost is not None and scene.ghost.visible
+                else None,
+            }
+        if self.ensemble is not None and sig_e is not None:
+            from web.plots import percentiles
 
-    def render(self, dt_sim: float, draw_plots: bool, sig: dict) -> None:
+            stats = {k: percentiles(sig_e[k]) for k in self._chart_signals(sig_e)}
+            out["ensemble"] = {
+                "members": self.ensemble.members, "step": self.ensemble.sim.k,
+                "diverged": sum(s.status == "diverged" for s in self.ensemble.sim.status),
+                "p5": {k: v[0].tolist() for k, v in stats.items()},
+                "median": {k: v[1].tolist() for k, v in stats.items()},
+                "p95": {k: v[2].tolist() for k, v in stats.items()},
+                # members drawn in the control view's Viser scene
+                "cloud": scene.cloud_members if scene is not None and scene.cloud_nodes else 0,
+            }
+        return out
+
+    def render(self, dt_sim: float, draw_plots: bool, sig: dict, sig_c: dict | None = None,
+               sig_e: dict | None = None) -> None:
         with self.lock:
             t, status = self.sim.t, self.status
+            compare, members = self._mode()
         for srv, scene, plots in zip(self.servers, self.scenes, self.plots):
-            plots.push(t, sig)
+            plots.set_mode(compare, members)
+            plots.push(t, sig, sig_c, sig_e)
             if not srv.get_clients():  # nobody is looking: keep the history, skip the drawing
                 scene.stale = True
                 continue
             with srv.atomic():
                 scene.update(sig, dt_sim)
+                want = compare if sig_c is not None else None
+                if (scene.ghost is not None and scene.ghost.visible) != (want is not None) or \
+                        (want is not None and getattr(scene, "_ghost_for", None) != want):
+                    scene.show_ghost(want)
+                    scene._ghost_for = want
+                if want is not None:
+                    scene.update_ghost(sig_c)
+                n = members if sig_e is not None else 0
+                if scene.cloud_members != n or (n and not scene.cloud_nodes):
+                    scene.show_cloud(n)
+                if n:
+                    scene.update_cloud(sig_e)
                 if draw_plots or scene.stale:
                     plots.draw(status)
                 scene.stale = False
@@ -207,12 +433,12 @@ class LiveSession:
             now = time.perf_counter()
             dt_sim = self.tick(now - last)
             last = now
-            with self.lock:  # one evaluation of the signals serves the scene, the plots and the frame
-                sig = self.sim.signals_now()
-            self.render(dt_sim, draw_plots=(k % 3 == 0), sig=sig)
+            # one evaluation of the signals serves the scene, the plots and the frame
+            sig, sig_c, sig_e = self.signals()
+            self.render(dt_sim, draw_plots=(k % 3 == 0), sig=sig, sig_c=sig_c, sig_e=sig_e)
             if self.conn is not None:  # every frame (30 Hz) goes on to the WebSocket clients
                 with self.lock:
-                    self._send(self.frame(sig))
+                    self._send(self.frame(sig, sig_c, sig_e))
             k += 1
             time.sleep(max(0.0, period - (time.perf_counter() - now)))
 

@@ -14,14 +14,15 @@ from pathlib import Path
 from typing import Any, Optional
 
 from fastapi import APIRouter, Body, HTTPException, Request, WebSocket, WebSocketDisconnect
-from fastapi.responses import FileResponse, HTMLResponse, RedirectResponse
+from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, RedirectResponse
 
 from attlab import catalog
 from server.finite_json import NonFiniteNumber, loads_finite
 from server.job_request import RequestError, resolve_document, validate_doc, validate_events
 from server.origin import origin_allowed
-from server.sharing import canonical_json, share_id
+from server.sharing import canonical_json, renumber, share_id
 from sim_core.scenario import read_document
+from web.commands import CommandError, parse_command, split_events, validate_lab_events
 from web.pages import render
 from web.session_manager import LabFull
 from web.viser_proxy import cookie_name
@@ -106,8 +107,23 @@ def _share_document(request: Request, sid: str) -> tuple[dict, Optional[int]]:
     doc = copy.deepcopy(doc)
     doc["events"] = share.get("events") or []
     validate_doc(doc)
-    validate_events(doc, share.get("seed"))  # a stored timeline that no longer applies is a 422, not a dead session
+    validate_timeline(doc, share.get("seed"))  # a stored timeline that no longer applies is a 422, not a dead session
     return doc, share.get("seed")
+
+
+def validate_timeline(doc: dict, seed: Optional[int], prefix: str = "scenario.events") -> None:
+    """The switch events of a timeline apply to the scenario and its lab events (comparison,
+    ensemble) name what it has; the first problem is a 422 naming the event."""
+    events = doc.get("events") or []
+    sim_events, _ = split_events(events)
+    try:
+        validate_events(dict(doc, events=sim_events), seed, prefix=prefix)
+    except RequestError as e:
+        renumber(e, events, prefix)
+        raise
+    errors = validate_lab_events(events, ["main", *(doc.get("controller_options") or {})], prefix=prefix)
+    if errors:
+        raise RequestError(422, errors[:1])
 
 
 @router.get("/s/{sid}", response_class=HTMLResponse, include_in_schema=False)
@@ -163,18 +179,26 @@ def live_state(sid: str, request: Request) -> dict:
     s = _session(request, sid)
     f = s.frame or {}
     return {"id": s.id, "scenario": s.doc.get("name"), "alive": s.alive, "ended": s.ended,
-            "status": f.get("status", "starting"), "t": f.get("t", 0.0), "playing": f.get("playing"),
+            "status": f.get("status", "starting"), "t": f.get("t", 0.0), "step": f.get("step", 0),
+            "playing": f.get("playing"),
             "speed": f.get("speed"), "events": f.get("events", []), "signals": f.get("signals", {}),
             "switches": f.get("switches", {}), "diverged": f.get("diverged"),
+            "compare": f.get("compare"), "ensemble": f.get("ensemble"), "errors": f.get("errors", []),
             "presenter_url": f"/live/{s.id}/view"}
 
 
 @router.post("/api/live/{sid}/command", tags=["live"])
 def live_command(sid: str, request: Request, token: Optional[str] = None,
-                 command: dict[str, Any] = Body(...)) -> dict:
+                 command: Any = Body(..., description="a session command (web.commands): "
+                                                      "{\"cmd\": \"set\" | \"play\" | ... | \"compare\" | \"ensemble\", ...}")):
+    """One command; an invalid one is a 422 whose ``field`` names the offending field."""
     s = _session(request, sid)
     _check_token(s, token)
-    return _manager(request).command(s, command)
+    try:
+        c = parse_command(command)
+    except CommandError as e:
+        return JSONResponse(e.reply(), status_code=422)
+    return _manager(request).command(s, c.model_dump())
 
 
 def _timeline(s) -> list:
@@ -258,7 +282,12 @@ async def live_ws(websocket: WebSocket, sid: str, token: Optional[str] = None):
             if not control:
                 await websocket.send_json({"type": "reply", "ok": False, "error": "presenter view: read-only"})
                 continue
-            reply = await asyncio.to_thread(manager.command, s, cmd)
+            try:
+                typed = parse_command(cmd)
+            except CommandError as e:
+                await websocket.send_json(e.reply() | {"type": "reply"})
+                continue
+            reply = await asyncio.to_thread(manager.command, s, typed.model_dump())
             reply = {k: v for k, v in reply.items() if k != "frame"} | {"type": "reply", "t": (reply.get("frame") or {}).get("t")}
             await websocket.send_json(reply)
     except WebSocketDisconnect:

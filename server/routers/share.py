@@ -9,7 +9,7 @@ from fastapi import APIRouter, HTTPException, Request
 
 from server.job_request import RequestError, resolve_document, validate_doc, validate_events
 from server.models import ErrorResponse, ShareAccepted, ShareRequest
-from server.sharing import canonical_json, share_id
+from server.sharing import canonical_json, renumber, share_id, split_events
 from sim_core.scenario import Event
 
 router = APIRouter(prefix="/api/share", tags=["share"])
@@ -25,7 +25,13 @@ def create_share(body: ShareRequest, request: Request) -> ShareAccepted:
             Event.model_validate(e)
         except Exception as err:
             raise RequestError(422, [{"path": f"events.{i}", "message": str(err).splitlines()[-1]}]) from None
-    validate_events(dict(doc, events=body.events), body.seed, prefix="events")
+    # the live lab's own events (comparison, ensemble) are checked when the share is opened
+    sim_events, _ = split_events(body.events)
+    try:
+        validate_events(dict(doc, events=sim_events), body.seed, prefix="events")
+    except RequestError as e:
+        renumber(e, body.events, "events")
+        raise
     canonical = canonical_json({"scenario": base, "variant": body.variant, "overrides": body.overrides,
                                 "seed": body.seed, "events": body.events})
     sid = share_id(canonical)

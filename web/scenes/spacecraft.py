@@ -1,14 +1,31 @@
-"""Spacecraft scene: the body with its axes, the reference attitude as a ghost, reaction
-wheels spinning at (a visible fraction of) their speed, faulty actuators in red."""
+"""Rigid spacecraft view. Scene: the body with its axes, the reference attitude as a ghost,
+reaction wheels spinning at (a visible fraction of) their speed, faulty actuators in red; a
+comparison run as a translucent orange body, a Monte Carlo ensemble as thin axes and the
+tips of every member's body axes. Charts: attitude error, body rate, torque, wheel speed,
+observer error."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from sim_core.math import quat_from_rotvec, quat_multiply
-from web.scenes._base import BODY, GREY, RED, SceneView, align_z, faulty_channels
+from web.scenes._base import (BODY, GHOST, GHOST_OPACITY, GREY, RED, PlantView, SceneView, align_z,
+                              faulty_channels)
 
 DIMS = (1.2, 1.0, 0.8)
+FRAME_SIGNALS = ("q", "omega", "wheel_speed", "torque", "command", "actuator_before_faults", "actuator_output",
+                 "attitude_error_angle", "omega_hat", "omega_error", "disturbance_hat", "filter_error")
+
+
+def chart_specs(sim) -> list:
+    specs = [("attitude error (deg)", "attitude_error_angle", lambda s: np.degrees(s)[:, None]),
+             ("body rate ω (rad/s)", "omega", lambda s: s),
+             ("applied torque (N·m)", "torque", lambda s: s)]
+    if sim.plant.wheels:
+        specs.append(("wheel speed Ω (rad/s)", "wheel_speed", lambda s: s))
+    if sim.observer is not None:
+        specs.append(("observer error ‖ω̃‖ (rad/s)", "omega_error", lambda s: np.linalg.norm(s, axis=-1)[:, None]))
+    return specs
 
 
 class SpacecraftScene(SceneView):
@@ -67,3 +84,19 @@ class SpacecraftScene(SceneView):
             for i, (node, disc, base) in enumerate(self.wheels):
                 node.wxyz = tuple(quat_multiply(base, quat_from_rotvec(np.array([0, 0, self.spin[i]]))))
                 disc.color = RED if i in bad else (60, 60, 60)
+
+    def build_ghost(self) -> None:
+        sc = self.server.scene
+        self.ghost = sc.add_frame(self.GHOST_NODE, axes_length=0.8, axes_radius=0.012, visible=False)
+        sc.add_box(f"{self.GHOST_NODE}/hull", color=GHOST, dimensions=DIMS, opacity=GHOST_OPACITY)
+        self.ghost_label = sc.add_label(f"{self.GHOST_NODE}/label", "compare", position=(0, 0, -0.7))
+
+    def update_ghost(self, sig: dict) -> None:
+        self.ghost.wxyz = tuple(sig["q"][0])
+
+    def update_cloud(self, sig: dict) -> None:
+        q = sig["q"]
+        self._attitude_cloud(q, np.zeros((len(q), 3)), 1.5, tips=True)  # longer than the hull
+
+
+VIEW = PlantView("rigid_spacecraft", SpacecraftScene, chart_specs, FRAME_SIGNALS)
