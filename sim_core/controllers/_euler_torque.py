@@ -17,24 +17,65 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim_core.plants.quadrotor_attitude import euler_rate_matrix_dot, gyroscopic, measured_euler_rate
+from sim_core.math.compiled import gufunc, kernel
+from sim_core.plants.quadrotor_attitude import (
+    euler_rate_matrix_dot_of,
+    euler_rate_matrix_inverse_of,
+    euler_trig_into,
+    gyroscopic_into,
+    mat3vec_into,
+    measured_euler_rate,
+)
+
+#: the three cases above (and the no-observer case with the kinematics inverted), by code
+WITH_ESTIMATE, EXACT, PLAIN, INVERT = 0, 1, 2, 3
+
+
+@kernel
+def euler_torque_into(mode, omega, Jd, accel, trig, x2, d_hat, d_err, d_true, out, M, rhs, wdot):
+    """One member's torque for ``Θ̈ = accel`` into ``out``; ``mode`` one of the codes above,
+    ``trig`` the sines and cosines of Θ (``euler_trig_into``), ``d_hat``, ``d_err``,
+    ``d_true`` the observer's d̂, d̃ and the true d_ω (read only in their cases); ``M``
+    (3×3), ``rhs`` and ``wdot`` are scratch."""
+    gyroscopic_into(omega, Jd, out)  # out holds g(ω) until the last line
+    if mode == WITH_ESTIMATE:
+        for i in range(3):
+            out[i] = Jd[i] * (accel[i] - out[i] - d_hat[i])
+    elif mode == PLAIN:
+        for i in range(3):
+            out[i] = Jd[i] * (accel[i] - out[i])
+    else:
+        euler_rate_matrix_dot_of(trig, x2, M)
+        mat3vec_into(M, omega, rhs)
+        for i in range(3):
+            rhs[i] = accel[i] - rhs[i]
+            if mode == EXACT:
+                rhs[i] = rhs[i] + d_err[i]
+        euler_rate_matrix_inverse_of(trig, M)
+        mat3vec_into(M, rhs, wdot)
+        for i in range(3):
+            if mode == EXACT:
+                wdot[i] = wdot[i] - d_true[i]
+            out[i] = Jd[i] * (wdot[i] - out[i])
+
+
+@gufunc("(),(n),(n),(n),(n),(n),(n),(n),(n)->(n)")
+def _euler_torque(mode, omega, Jd, accel, theta, x2, d_hat, d_err, d_true, out):
+    trig = np.empty(4)
+    euler_trig_into(theta, trig)
+    euler_torque_into(int(mode), omega, Jd, accel, trig, x2, d_hat, d_err, d_true, out, np.empty((3, 3)),
+                      np.empty(3), np.empty(3))
 
 
 def euler_torque(plant, meas: dict[str, np.ndarray], accel: np.ndarray, invert_kinematics: bool = False) -> np.ndarray:
     w = meas["omega"]
-    Jd = plant.Jd
-    g = gyroscopic(w, Jd)
+    zero = np.zeros_like(w)
     if "disturbance_hat" in meas:
-        return Jd * (accel - g - meas["disturbance_hat"])
-    exact = "disturbance_error" in meas
-    if not (exact or invert_kinematics):
-        return Jd * (accel - g)
-    theta = meas["euler"]
-    W, x2 = measured_euler_rate(meas)
-    rhs = accel - np.einsum("bij,bj->bi", euler_rate_matrix_dot(theta, x2), w)
-    if exact:
-        rhs = rhs + meas["disturbance_error"]
-    wdot = np.linalg.solve(W, rhs[..., None])[..., 0]
-    if exact:
-        wdot = wdot - meas["disturbance_true"]
-    return Jd * (wdot - g)
+        mode = WITH_ESTIMATE
+    elif "disturbance_error" in meas:
+        mode = EXACT
+    else:
+        mode = INVERT if invert_kinematics else PLAIN
+    x2 = measured_euler_rate(meas)[1]
+    return _euler_torque(float(mode), w, plant.Jd, accel, meas["euler"], x2, meas.get("disturbance_hat", zero),
+                         meas.get("disturbance_error", zero), meas.get("disturbance_true", zero))

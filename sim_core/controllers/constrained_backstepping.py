@@ -29,12 +29,54 @@ from pydantic import Field
 
 from sim_core.controllers._base import Controller
 from sim_core.controllers._euler_torque import euler_torque
-from sim_core.controllers.fast_finite_time_filter import filter_rate
-from sim_core.math import sig
-from sim_core.math.constraint_transform import constraint_transform
-from sim_core.plants.quadrotor_attitude import measured_euler_rate
+from sim_core.controllers.fast_finite_time_filter import RULES, filter_rate_scalar, sig_pair
+from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.constraint_transform import constraint_scalar
+from sim_core.math.functions import clip_scalar
+from sim_core.plants.quadrotor_attitude import measured_euler_rate, per_member
 from sim_core.registry import ComponentParams, register
 from sim_core.types import PosFloat, Vector3
+
+
+#: the law's terms, in the order :func:`constrained_backstepping_into` writes them
+TERMS = ("e1", "nu1", "mu1", "eps2", "mu2", "sigma2", "target", "e_f", "nu_hat_dot", "e2", "accel")
+#: its gains in kernel order (c1, c2 in rad and rad/s, 3 values each, then the scalars)
+KERNEL_GAINS = ("c1", "c2", "chi1", "chi2", "k11", "k12", "k21", "k22", "tau", "rate_cap")
+
+
+@kernel
+def constrained_backstepping_into(x1, x2, x_d, nu_hat, c1, c2, chi1, chi2, k11, k12, k21, k22, tau, rate_cap, rule,
+                                  T):
+    """One member's terms of eqs. (16)-(25) into the rows of ``T`` (11×3, :data:`TERMS`):
+    ``x1`` = Θ, ``x2`` = Θ̇, ``x_d`` the set point, ``nu_hat`` the filter state; the last
+    row is the Euler acceleration ``a = A/μ2`` of eq. (25)."""
+    for i in range(3):
+        eps1, mu1, _ = constraint_scalar(x1[i], c1[i])
+        e1 = eps1 - constraint_scalar(x_d[i], c1[i])[0]
+        s1, s2 = sig_pair(e1, chi1, chi2)
+        nu1 = -(k11 * s1 + k12 * s2) / mu1
+        cap = rate_cap * c2[i]
+        if cap > 0:
+            nu1 = clip_scalar(nu1, cap)
+        eps2, mu2, sigma2 = constraint_scalar(x2[i], c2[i])
+        target = nu1 / sigma2
+        e_f = nu_hat[i] - target
+        nu_hat_dot = filter_rate_scalar(e_f, chi1, chi2, tau, rule)
+        e2 = eps2 - nu_hat[i]
+        s1, s2 = sig_pair(e2, chi1, chi2)
+        A = nu_hat_dot - mu1 * sigma2 * e1 - k21 * s1 - k22 * s2
+        T[0, i], T[1, i], T[2, i], T[3, i], T[4, i], T[5, i] = e1, nu1, mu1, eps2, mu2, sigma2
+        T[6, i], T[7, i], T[8, i], T[9, i], T[10, i] = target, e_f, nu_hat_dot, e2, A / mu2
+
+
+@gufunc("(n),(n),(n),(n),(n),(n),(),(),(),(),(),(),(),(),(),(m)->(m,n)")
+def _constrained_backstepping(x1, x2, x_d, nu_hat, c1, c2, chi1, chi2, k11, k12, k21, k22, tau, rate_cap, rule, rows,
+                              T):
+    constrained_backstepping_into(x1, x2, x_d, nu_hat, c1, c2, chi1, chi2, k11, k12, k21, k22, tau, rate_cap,
+                                  int(rule), T)
+
+
+_ROWS = np.zeros(len(TERMS))  # gives the gufunc its number of rows
 
 
 class ConstrainedBacksteppingParams(ComponentParams):
@@ -62,23 +104,24 @@ class ConstrainedBackstepping(Controller):
     def state_shapes(self):
         return {"nu_hat": (3,)}
 
+    def kernel_gains(self) -> np.ndarray:
+        """``(B, 14)``: :data:`KERNEL_GAINS` per member, the bounds in radians."""
+        cols = [np.deg2rad(self.gains["c1_deg"]), np.deg2rad(self.gains["c2_deg"])]
+        cols += [self.gains[g][:, None] for g in KERNEL_GAINS[2:]]
+        return np.concatenate(cols, axis=1)
+
     def _terms(self, meas, ref, nu_hat=None):
-        c1, c2 = np.deg2rad(self.g("c1_deg")), np.deg2rad(self.g("c2_deg"))
-        chi1, chi2 = self.g("chi1"), self.g("chi2")
         x1 = meas["euler"]
         x2 = measured_euler_rate(meas)[1]
-        eps1, mu1, _ = constraint_transform(x1, c1)
-        nu0 = constraint_transform(ref["euler"], c1)[0]
-        e1 = eps1 - nu0
-        nu1 = -(self.g("k11") * sig(e1, chi1) + self.g("k12") * sig(e1, chi2)) / mu1
-        cap = self.g("rate_cap") * c2
-        nu1 = np.where(cap > 0, np.clip(nu1, -cap, cap), nu1)
-        eps2, mu2, sigma2 = constraint_transform(x2, c2)
-        out = {"e1": e1, "nu1": nu1, "mu1": mu1, "eps2": eps2, "mu2": mu2, "sigma2": sigma2, "target": nu1 / sigma2}
-        if nu_hat is not None:
-            out["e_f"] = nu_hat - out["target"]
-            out["nu_hat_dot"] = filter_rate(out["e_f"], chi1, chi2, self.g("tau"), self.chi3_rule)
-            out["e2"] = eps2 - nu_hat
+        g = self.kernel_gains()
+        c1, c2 = per_member(g[:, 0:3], x1), per_member(g[:, 3:6], x1)
+        scalars = [per_member(g[:, j], x1[..., 0]) for j in range(6, 14)]
+        T = _constrained_backstepping(x1, x2, per_member(ref["euler"], x1), np.zeros_like(x1) if nu_hat is None else nu_hat,
+                                      c1, c2, *scalars, float(RULES[self.chi3_rule]), _ROWS)
+        out = {k: T[..., i, :] for i, k in enumerate(TERMS)}
+        if nu_hat is None:  # only ν1/σ2 (the filter's start) is wanted
+            for k in ("e_f", "nu_hat_dot", "e2", "accel"):
+                del out[k]
         return out
 
     def initial_state(self, meas):
@@ -93,11 +136,7 @@ class ConstrainedBackstepping(Controller):
         return hit[1]
 
     def command(self, t, meas, ref, states):
-        k = self._terms_cached(meas, ref, states["nu_hat"])
-        chi1, chi2 = self.g("chi1"), self.g("chi2")
-        A = (k["nu_hat_dot"] - k["mu1"] * k["sigma2"] * k["e1"]
-             - self.g("k21") * sig(k["e2"], chi1) - self.g("k22") * sig(k["e2"], chi2))
-        return euler_torque(self.plant, meas, A / k["mu2"])
+        return euler_torque(self.plant, meas, self._terms_cached(meas, ref, states["nu_hat"])["accel"])
 
     def derivative(self, t, meas, ref, states, applied):
         return {"nu_hat": self._terms_cached(meas, ref, states["nu_hat"])["nu_hat_dot"]}

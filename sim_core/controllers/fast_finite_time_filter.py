@@ -24,23 +24,75 @@ from typing import Literal
 
 import numpy as np
 
-from sim_core.math import sig
+from sim_core.math.compiled import elementwise, kernel
 
 Chi3Rule = Literal["printed", "floor_chi1", "none"]
+#: the χ3 rules by the code the kernels take
+RULES: dict[str, int] = {"printed": 0, "floor_chi1": 1, "none": 2}
+
+
+@kernel
+def sig_pair(x, a, b):
+    """``(sig^a(x), sig^b(x))`` of one number with one logarithm, ``|x|^p = exp(p ln|x|)``
+    (sign(0) = 0, nan stays nan). The law raises each of its errors to two or three
+    exponents per evaluation; a logarithm and an exponential per power cost half of a
+    ``pow`` call each, and agree with :func:`~sim_core.math.functions.sig` to about 1e-15
+    (relative) over the errors the law sees."""
+    if x > 0.0:
+        ln = np.log(x)
+        return np.exp(a * ln), np.exp(b * ln)
+    if x < 0.0:
+        ln = np.log(-x)
+        return -np.exp(a * ln), -np.exp(b * ln)
+    z = x * 0.0
+    return z, z
+
+
+@kernel
+def sig_triple(x, a, b, c):
+    """``(sig^a(x), sig^b(x), sig^c(x))`` with one logarithm (see :func:`sig_pair`)."""
+    if x > 0.0:
+        ln = np.log(x)
+        return np.exp(a * ln), np.exp(b * ln), np.exp(c * ln)
+    if x < 0.0:
+        ln = np.log(-x)
+        return -np.exp(a * ln), -np.exp(b * ln), -np.exp(c * ln)
+    z = x * 0.0
+    return z, z, z
+
+
+@kernel
+def chi3_scalar(e_f, chi1, chi2, rule):
+    """χ3 of eq. (24) for one error (``rule``: a code of :data:`RULES`); nan stays nan."""
+    a = abs(e_f)
+    if a < 1.0:
+        chi3 = a if (a < chi1 or a != a) else chi1
+    else:
+        chi3 = a if (a > chi2 or a != a) else chi2
+    if rule == 1:
+        chi3 = chi3 if (chi3 > chi1 or chi3 != chi3) else chi1
+    return chi3
+
+
+@kernel
+def filter_rate_scalar(e_f, chi1, chi2, tau, rule):
+    """ν̂̇1 of eq. (23) for one error."""
+    if rule == 2:
+        s1, s2 = sig_pair(e_f, chi1, chi2)
+        return -(s1 + s2) / tau
+    s1, s2, s3 = sig_triple(e_f, chi1, chi2, chi3_scalar(e_f, chi1, chi2, rule))
+    return -(s1 + s2 + s3) / tau
+
+
+_chi3 = elementwise(4)(chi3_scalar)
+_filter_rate = elementwise(5)(filter_rate_scalar)
 
 
 def chi3_exponent(e_f: np.ndarray, chi1, chi2, rule: Chi3Rule = "printed") -> np.ndarray:
     """χ3 of eq. (24) (or its regularisation)."""
-    a = np.abs(e_f)
-    chi3 = np.where(a < 1.0, np.minimum(a, chi1), np.maximum(a, chi2))
-    if rule == "floor_chi1":
-        chi3 = np.maximum(chi3, chi1)
-    return chi3
+    return _chi3(e_f, chi1, chi2, float(RULES[rule]))
 
 
 def filter_rate(e_f: np.ndarray, chi1, chi2, tau, rule: Chi3Rule = "printed") -> np.ndarray:
     """ν̂̇1, the right-hand side of eq. (23)."""
-    total = sig(e_f, chi1) + sig(e_f, chi2)
-    if rule != "none":
-        total = total + sig(e_f, chi3_exponent(e_f, chi1, chi2, rule))
-    return -total / tau
+    return _filter_rate(e_f, chi1, chi2, tau, float(RULES[rule]))

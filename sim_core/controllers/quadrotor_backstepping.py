@@ -18,9 +18,24 @@ from pydantic import Field
 
 from sim_core.controllers._base import Controller
 from sim_core.controllers._euler_torque import euler_torque
+from sim_core.math.compiled import gufunc, kernel
 from sim_core.plants.quadrotor_attitude import measured_euler_rate
 from sim_core.registry import ComponentParams, register
 from sim_core.types import PosFloat
+
+
+@kernel
+def quadrotor_backstepping_into(euler, x2, euler_ref, k1, k2, out):
+    """One member's Euler acceleration ``Θ̈ = -k1 Θ̇ - e1 - k2 e2`` (``x2`` = Θ̇) into ``out``."""
+    for i in range(3):
+        e1 = euler[i] - euler_ref[i]
+        e2 = x2[i] + k1 * e1
+        out[i] = -k1 * x2[i] - e1 - k2 * e2
+
+
+@gufunc("(n),(n),(n),(),()->(n)")
+def quadrotor_backstepping_accel(euler, x2, euler_ref, k1, k2, out):
+    quadrotor_backstepping_into(euler, x2, euler_ref, k1, k2, out)
 
 
 class QuadrotorBacksteppingParams(ComponentParams):
@@ -35,9 +50,10 @@ class QuadrotorBackstepping(Controller):
     plants = frozenset({"quadrotor_attitude"})
     description = "classic backstepping on Euler angles (ours; baseline for seed-001)"
 
+    #: the gains in the order the compiled closed loop passes them to the kernel
+    kernel_gains = ("k1", "k2")
+
     def command(self, t, meas, ref, states):
-        k1, k2 = self.g("k1"), self.g("k2")
-        e1 = meas["euler"] - ref["euler"]
-        x2 = measured_euler_rate(meas)[1]
-        e2 = x2 + k1 * e1
-        return euler_torque(self.plant, meas, -k1 * x2 - e1 - k2 * e2, invert_kinematics=True)
+        accel = quadrotor_backstepping_accel(meas["euler"], measured_euler_rate(meas)[1], ref["euler"], self.g("k1", 0),
+                                             self.g("k2", 0))
+        return euler_torque(self.plant, meas, accel, invert_kinematics=True)

@@ -11,8 +11,21 @@ from typing import Literal
 from pydantic import Field
 
 from sim_core.controllers._base import Controller
+from sim_core.math.compiled import gufunc, kernel
 from sim_core.registry import ComponentParams, register
 from sim_core.types import NonNegFloat
+
+
+@kernel
+def quadrotor_pd_into(euler, omega, euler_ref, Jd, kp, kd, out):
+    """One member's ``u = J (-k_p (Θ - Θ_r) - k_d ω)`` into ``out``."""
+    for i in range(3):
+        out[i] = Jd[i] * (-kp * (euler[i] - euler_ref[i]) - kd * omega[i])
+
+
+@gufunc("(n),(n),(n),(n),(),()->(n)")
+def quadrotor_pd(euler, omega, euler_ref, Jd, kp, kd, out):
+    quadrotor_pd_into(euler, omega, euler_ref, Jd, kp, kd, out)
 
 
 class QuadrotorPDParams(ComponentParams):
@@ -27,6 +40,8 @@ class QuadrotorPD(Controller):
     plants = frozenset({"quadrotor_attitude"})
     description = "Euler-angle PD (ours), u = J(-kp (Θ - Θ_r) - kd ω)"
 
+    #: the gains in the order the compiled closed loop passes them to the kernel
+    kernel_gains = ("kp", "kd")
+
     def command(self, t, meas, ref, states):
-        e = meas["euler"] - ref["euler"]
-        return self.plant.Jd * (-self.g("kp") * e - self.g("kd") * meas["omega"])
+        return quadrotor_pd(meas["euler"], meas["omega"], ref["euler"], self.plant.Jd, self.g("kp", 0), self.g("kd", 0))

@@ -34,9 +34,10 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from sim_core.math import sig
+from sim_core.math.compiled import elementwise, gufunc, kernel
+from sim_core.math.functions import sig_scalar
 from sim_core.observers._base import Observer
-from sim_core.plants.quadrotor_attitude import gyroscopic, measured_euler_rate
+from sim_core.plants.quadrotor_attitude import gyroscopic, measured_euler_rate, per_member
 from sim_core.registry import ComponentParams, register
 from sim_core.stacking import columns, stack
 from sim_core.types import FiniteFloat, PosFloat
@@ -61,11 +62,47 @@ def exponents(alpha):
     return alpha / (2 - alpha), alpha, (4 - 3 * alpha) / (2 - alpha), (4 - 3 * alpha) / (3 - 2 * alpha)
 
 
+@kernel
+def rho_scalar(e1, e2, a1, a2, a1p, a2p, lam, lam_p, lam_pp):
+    """ρ(η_e) of eq. (10) for one axis, with the exponents of :func:`exponents`."""
+    return (lam * sig_scalar(e1, a1) + lam_p * sig_scalar(e1, a1p) + lam_pp * e1
+            + lam * sig_scalar(e2, a2) + lam_p * sig_scalar(e2, a2p) + lam_pp * e2)
+
+
+@kernel
+def filtered_estimate_scalar(x2, xa_dot, z, eta_hat2, g, gamma1, Tf):
+    """d̂ of eqs. (11)-(12) for one axis, with the filtered η̇2 (``g``: that axis of g(ω))."""
+    eta2_dot = (x2 - xa_dot - z) / Tf
+    d_l = gamma1 * eta_hat2 + eta2_dot
+    return -gamma1 * x2 - g + d_l
+
+
+@kernel
+def filtered_rates_scalar(x1, x2, xa, xa_dot, eta_hat1, eta_hat2, z, torque, J, gamma1, Tf,
+                          a1, a2, a1p, a2p, lam, lam_p, lam_pp):
+    """``(ẍa, η̂̇2, ż)`` of eqs. (7)-(9) for one axis with the filtered η̇2 (``torque``: that
+    axis of the body torque the plant received; ẋa = xa_dot, η̂̇1 = η̂2 need no kernel)."""
+    xa_ddot = -gamma1 * xa_dot + torque / J
+    eta1 = x1 - xa
+    eta2 = x2 - xa_dot
+    eta2_dot = (eta2 - z) / Tf
+    return xa_ddot, eta2_dot + rho_scalar(eta1 - eta_hat1, eta2 - eta_hat2, a1, a2, a1p, a2p, lam, lam_p, lam_pp), eta2_dot
+
+
+_rho = elementwise(9)(rho_scalar)
+_filtered_estimate = elementwise(7)(filtered_estimate_scalar)
+
+
+@gufunc("(),(),(),(),(),(),(),(),(),(),(),(),(),(),(),(),(),()->(),(),()")
+def _filtered_rates(x1, x2, xa, xa_dot, eta_hat1, eta_hat2, z, torque, J, gamma1, Tf, a1, a2, a1p, a2p, lam, lam_p,
+                    lam_pp, xa_ddot, eta_hat2_dot, z_dot):
+    xa_ddot[0], eta_hat2_dot[0], z_dot[0] = filtered_rates_scalar(
+        x1, x2, xa, xa_dot, eta_hat1, eta_hat2, z, torque, J, gamma1, Tf, a1, a2, a1p, a2p, lam, lam_p, lam_pp)
+
+
 def rho(e1: np.ndarray, e2: np.ndarray, alpha, lam, lam_p, lam_pp) -> np.ndarray:
     """ρ(η_e) of eq. (10)."""
-    a1, a2, a1p, a2p = exponents(alpha)
-    return (lam * sig(e1, a1) + lam_p * sig(e1, a1p) + lam_pp * e1
-            + lam * sig(e2, a2) + lam_p * sig(e2, a2p) + lam_pp * e2)
+    return _rho(e1, e2, *exponents(alpha), lam, lam_p, lam_pp)
 
 
 @register("observer")
@@ -100,29 +137,29 @@ class FiniteTimeDisturbanceObserver(Observer):
     def _x2(meas):
         return measured_euler_rate(meas)[1]
 
-    def _rho(self, e1, e2):
-        return rho(e1, e2, self.alpha, self.lam, self.lam_p, self.lam_pp)
+    def gains(self, like: np.ndarray) -> tuple[np.ndarray, ...]:
+        """``(γ1, T_f, α1, α2, α1', α2', λ, λ', λ'')`` per member, shaped to broadcast against
+        ``like`` (a state block, possibly with a recording axis)."""
+        return tuple(per_member(v, like) for v in (self.gamma1, self.Tf, *exponents(self.alpha), self.lam,
+                                                     self.lam_p, self.lam_pp))
 
     def estimate(self, states, meas):
         if self.exact:
-            return {"disturbance_error": self.gamma1 * states["eta_e2"]}
+            return {"disturbance_error": per_member(self.gamma1, states["eta_e2"]) * states["eta_e2"]}
         x2 = self._x2(meas)
-        eta2_dot = (x2 - states["xa_dot"] - states["z"]) / self.Tf
-        d_l = self.gamma1 * states["eta_hat2"] + eta2_dot
-        return {"disturbance_hat": -self.gamma1 * x2 - gyroscopic(meas["omega"], self.plant.Jd) + d_l}
+        gamma1, Tf = self.gains(x2)[:2]
+        g = gyroscopic(meas["omega"], self.plant.Jd)
+        return {"disturbance_hat": _filtered_estimate(x2, states["xa_dot"], states["z"], states["eta_hat2"], g,
+                                                      gamma1, Tf)}
 
     def derivative(self, t, states, meas, plant_input):
+        gamma1, Tf, *rest = self.gains(meas["euler"])
         if self.exact:
-            return {"eta_e1": states["eta_e2"], "eta_e2": -self._rho(states["eta_e1"], states["eta_e2"])}
+            return {"eta_e1": states["eta_e2"], "eta_e2": -_rho(states["eta_e1"], states["eta_e2"], *rest)}
         x2 = self._x2(meas)
         u = self.plant.control_signals(plant_input)["torque"]
-        xa_ddot = -self.gamma1 * states["xa_dot"] + u / self.plant.Jd
-        eta1, eta2 = meas["euler"] - states["xa"], x2 - states["xa_dot"]
-        eta2_dot = (eta2 - states["z"]) / self.Tf
-        return {
-            "xa": states["xa_dot"],
-            "xa_dot": xa_ddot,
-            "eta_hat1": states["eta_hat2"],
-            "eta_hat2": eta2_dot + self._rho(eta1 - states["eta_hat1"], eta2 - states["eta_hat2"]),
-            "z": eta2_dot,
-        }
+        xa_ddot, eta_hat2_dot, z_dot = _filtered_rates(
+            meas["euler"], x2, states["xa"], states["xa_dot"], states["eta_hat1"], states["eta_hat2"], states["z"], u,
+            self.plant.Jd, gamma1, Tf, *rest)
+        return {"xa": states["xa_dot"], "xa_dot": xa_ddot, "eta_hat1": states["eta_hat2"], "eta_hat2": eta_hat2_dot,
+                "z": z_dot}

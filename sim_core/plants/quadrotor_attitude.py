@@ -21,7 +21,8 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.math import quat_from_euler321
-from sim_core.math.functions import broadcast_shape
+from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.functions import matvec
 from sim_core.plants._base import Plant
 from sim_core.registry import ComponentParams, register
 from sim_core.stacking import stack
@@ -49,33 +50,129 @@ class QuadrotorAttitudeParams(ComponentParams):
     initial: QuadrotorInitial = QuadrotorInitial()
 
 
+def per_member(v: np.ndarray, like: np.ndarray) -> np.ndarray:
+    """A per-member array ``v`` (members first, then its own axes) shaped to broadcast against
+    ``like``, which may have further axes after the member axis (recordings: ``(B, R, 3)``)."""
+    extra = like.ndim - v.ndim
+    return v if extra <= 0 else v.reshape(v.shape[:1] + (1,) * extra + v.shape[1:])
+
+
+@kernel
+def euler_trig_into(theta, trig):
+    """One member's ``(sin φ, cos φ, sin θ, cos θ)`` into ``trig`` (4), which W, W⁻¹ and Ẇ
+    of the same Θ share."""
+    trig[0], trig[1], trig[2], trig[3] = np.sin(theta[0]), np.cos(theta[0]), np.sin(theta[1]), np.cos(theta[1])
+
+
+@kernel
+def euler_rate_matrix_of(trig, W):
+    """W(Θ) of eq. (38) into ``W`` (3×3) from :func:`euler_trig_into`'s values."""
+    sp, cp, st, ct = trig[0], trig[1], trig[2], trig[3]
+    tt = st / ct
+    W[0, 0], W[0, 1], W[0, 2] = 1.0, sp * tt, cp * tt
+    W[1, 0], W[1, 1], W[1, 2] = 0.0, cp, -sp
+    W[2, 0], W[2, 1], W[2, 2] = 0.0, sp / ct, cp / ct
+
+
+@kernel
+def euler_rate_matrix_inverse_of(trig, W_inv):
+    """W(Θ)⁻¹ into ``W_inv`` (3×3): ``ω = W⁻¹ Θ̇``."""
+    sp, cp, st, ct = trig[0], trig[1], trig[2], trig[3]
+    W_inv[0, 0], W_inv[0, 1], W_inv[0, 2] = 1.0, 0.0, -st
+    W_inv[1, 0], W_inv[1, 1], W_inv[1, 2] = 0.0, cp, sp * ct
+    W_inv[2, 0], W_inv[2, 1], W_inv[2, 2] = 0.0, -sp, cp * ct
+
+
+@kernel
+def euler_rate_matrix_dot_of(trig, theta_dot, Wd):
+    """Ẇ(Θ, Θ̇) into ``Wd`` (3×3)."""
+    sp, cp, st, ct = trig[0], trig[1], trig[2], trig[3]
+    dphi, dth = theta_dot[0], theta_dot[1]
+    tt = st / ct
+    sec2 = 1.0 / (ct * ct)
+    Wd[0, 0], Wd[0, 1], Wd[0, 2] = 0.0, cp * tt * dphi + sp * sec2 * dth, -sp * tt * dphi + cp * sec2 * dth
+    Wd[1, 0], Wd[1, 1], Wd[1, 2] = 0.0, -sp * dphi, -cp * dphi
+    Wd[2, 0], Wd[2, 1], Wd[2, 2] = 0.0, (cp * dphi + sp * tt * dth) / ct, (-sp * dphi + cp * tt * dth) / ct
+
+
+@kernel
+def mat3vec_into(M, v, out):
+    """One member's ``M v`` for a 3×3 ``M`` into ``out`` (written out: the compiled loop's
+    hottest product)."""
+    for i in range(3):
+        out[i] = M[i, 0] * v[0] + M[i, 1] * v[1] + M[i, 2] * v[2]
+
+
+@kernel
+def gyroscopic_into(omega, Jd, out):
+    """One member's g(ω) of eqs. (37)/(40) into ``out``."""
+    J1, J2, J3 = Jd[0], Jd[1], Jd[2]
+    p, q, r = omega[0], omega[1], omega[2]
+    out[0] = (J2 - J3) / J1 * q * r
+    out[1] = (J3 - J1) / J2 * r * p
+    out[2] = (J1 - J2) / J3 * p * q
+
+
+@kernel
+def quadrotor_derivative_into(W, omega, torque, Jd, d, dtheta, domega):
+    """One member's eqs. (37)-(38): ``Θ̇ = W ω`` and ``ω̇ = g(ω) + J⁻¹u + d`` (``torque``: the
+    body torque u) into ``dtheta`` and ``domega``."""
+    mat3vec_into(W, omega, dtheta)
+    gyroscopic_into(omega, Jd, domega)
+    for i in range(3):
+        domega[i] = domega[i] + torque[i] / Jd[i] + d[i]
+
+
+@gufunc("(n)->(n,n)")
+def _euler_rate_matrix(theta, W):
+    trig = np.empty(4)
+    euler_trig_into(theta, trig)
+    euler_rate_matrix_of(trig, W)
+
+
+@gufunc("(n)->(n,n)")
+def _euler_rate_matrix_inverse(theta, W_inv):
+    trig = np.empty(4)
+    euler_trig_into(theta, trig)
+    euler_rate_matrix_inverse_of(trig, W_inv)
+
+
+@gufunc("(n),(n)->(n,n)")
+def _euler_rate_matrix_dot(theta, theta_dot, Wd):
+    trig = np.empty(4)
+    euler_trig_into(theta, trig)
+    euler_rate_matrix_dot_of(trig, theta_dot, Wd)
+
+
+@gufunc("(n,n),(n)->(n)")
+def mat3vec(M, v, out):
+    """``M v`` over the last axes for 3×3 matrices (:func:`mat3vec_into`)."""
+    mat3vec_into(M, v, out)
+
+
+@gufunc("(n),(n)->(n)")
+def _gyroscopic(omega, Jd, out):
+    gyroscopic_into(omega, Jd, out)
+
+
+@gufunc("(n,n),(n),(n),(n),(n)->(n),(n)")
+def _quadrotor_derivative(W, omega, torque, Jd, d, dtheta, domega):
+    quadrotor_derivative_into(W, omega, torque, Jd, d, dtheta, domega)
+
+
 def euler_rate_matrix(theta: np.ndarray) -> np.ndarray:
     """W(Θ) of eq. (38), shape ``(..., 3, 3)``."""
-    phi, th = theta[..., 0], theta[..., 1]
-    sp, cp, ct = np.sin(phi), np.cos(phi), np.cos(th)
-    tt = np.sin(th) / ct
-    W = np.zeros(theta.shape[:-1] + (3, 3))
-    W[..., 0, 0] = 1.0
-    W[..., 0, 1], W[..., 0, 2] = sp * tt, cp * tt
-    W[..., 1, 1], W[..., 1, 2] = cp, -sp
-    W[..., 2, 1], W[..., 2, 2] = sp / ct, cp / ct
-    return W
+    return _euler_rate_matrix(np.asarray(theta, dtype=float))
+
+
+def euler_rate_matrix_inverse(theta: np.ndarray) -> np.ndarray:
+    """W(Θ)⁻¹, shape ``(..., 3, 3)``."""
+    return _euler_rate_matrix_inverse(np.asarray(theta, dtype=float))
 
 
 def euler_rate_matrix_dot(theta: np.ndarray, theta_dot: np.ndarray) -> np.ndarray:
     """Ẇ(Θ, Θ̇), the time derivative of :func:`euler_rate_matrix` (for d/dt Θ̇ = Ẇω + Wω̇)."""
-    phi, th = theta[..., 0], theta[..., 1]
-    dphi, dth = theta_dot[..., 0], theta_dot[..., 1]
-    sp, cp, ct = np.sin(phi), np.cos(phi), np.cos(th)
-    tt = np.sin(th) / ct
-    sec2 = 1.0 / ct**2
-    Wd = np.zeros(theta.shape[:-1] + (3, 3))
-    Wd[..., 0, 1] = cp * tt * dphi + sp * sec2 * dth
-    Wd[..., 0, 2] = -sp * tt * dphi + cp * sec2 * dth
-    Wd[..., 1, 1], Wd[..., 1, 2] = -sp * dphi, -cp * dphi
-    Wd[..., 2, 1] = (cp * dphi + sp * tt * dth) / ct
-    Wd[..., 2, 2] = (-sp * dphi + cp * tt * dth) / ct
-    return Wd
+    return _euler_rate_matrix_dot(np.asarray(theta, dtype=float), np.asarray(theta_dot, dtype=float))
 
 
 def measured_euler_rate(meas: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
@@ -85,20 +182,15 @@ def measured_euler_rate(meas: dict[str, np.ndarray]) -> tuple[np.ndarray, np.nda
     # valid only for the very arrays it was made from (a sensor that adds noise replaces them)
     if cached is None or cached[0] is not meas["euler"] or cached[1] is not meas["omega"]:
         W = euler_rate_matrix(meas["euler"])
-        cached = (meas["euler"], meas["omega"], W, np.einsum("bij,bj->bi", W, meas["omega"]))
+        cached = (meas["euler"], meas["omega"], W, mat3vec(W, meas["omega"]))
         meas["_euler_rate_cache"] = cached
     return cached[2], cached[3]
 
 
 def gyroscopic(omega: np.ndarray, Jd: np.ndarray) -> np.ndarray:
-    """g(ω) of eqs. (37)/(40): ``[(J2-J3)/J1 qr, (J3-J1)/J2 rp, (J1-J2)/J3 pq]``."""
-    J1, J2, J3 = Jd[..., 0], Jd[..., 1], Jd[..., 2]
-    p, q, r = omega[..., 0], omega[..., 1], omega[..., 2]
-    out = np.empty(broadcast_shape(omega.shape, Jd.shape))
-    out[..., 0] = (J2 - J3) / J1 * q * r
-    out[..., 1] = (J3 - J1) / J2 * r * p
-    out[..., 2] = (J1 - J2) / J3 * p * q
-    return out
+    """g(ω) of eqs. (37)/(40): ``[(J2-J3)/J1 qr, (J3-J1)/J2 rp, (J1-J2)/J3 pq]`` (per-member
+    ``Jd`` broadcasts over any axes of ``omega`` after the member axis)."""
+    return _gyroscopic(omega, per_member(np.asarray(Jd, dtype=float), omega))
 
 
 @register("plant")
@@ -117,8 +209,7 @@ class QuadrotorAttitude(Plant):
         if any(r is not None for r in rates):
             if any(r is None for r in rates):
                 raise ValueError("initial.euler_rate_deg: give it for every member or none")
-            W0 = euler_rate_matrix(self.theta0)
-            self.w0 = np.linalg.solve(W0, np.deg2rad(rates)[..., None])[..., 0]
+            self.w0 = mat3vec(euler_rate_matrix_inverse(self.theta0), np.deg2rad(rates))
         rp = params[0].rotors
         if rp is not None:
             l, c = rp.arm_length, rp.drag_ratio
@@ -135,22 +226,22 @@ class QuadrotorAttitude(Plant):
         return {"euler": self.theta0.copy(), "omega": self.w0.copy()}
 
     def body_torque(self, u):
-        return u @ self.M.T if self.M is not None else u
+        return matvec(self.M, u) if self.M is not None else u
 
     def derivative(self, t, s, u, d):
-        w = s["omega"]
-        wdot = gyroscopic(w, self.Jd) + self.body_torque(u) / self.Jd + d
-        return {"euler": np.einsum("bij,bj->bi", euler_rate_matrix(s["euler"]), w), "omega": wdot}
+        dtheta, domega = _quadrotor_derivative(euler_rate_matrix(s["euler"]), s["omega"], self.body_torque(u),
+                                               self.Jd, d)
+        return {"euler": dtheta, "omega": domega}
 
     def truth(self, s):
         e = s["euler"]
         W = euler_rate_matrix(e)
-        rate = np.einsum("bij,bj->bi", W, s["omega"])
+        rate = mat3vec(W, s["omega"])
         return {
             "euler": e,
             "omega": s["omega"],
             "euler_rate": rate,
-            "q": quat_from_euler321(e[:, ::-1]),
+            "q": quat_from_euler321(e[..., ::-1]),
             "_euler_rate_cache": (e, s["omega"], W, rate),  # for measured_euler_rate
         }
 
@@ -159,9 +250,8 @@ class QuadrotorAttitude(Plant):
         kinematic coupling ``Ṙ ω + R ω̇`` plus the external ``d_ω``; what the
         disturbance observer estimates."""
         w, theta, x2 = truth["omega"], truth["euler"], truth["euler_rate"]
-        model = gyroscopic(w, self.Jd) + self.body_torque(u) / self.Jd  # g(ω) + J⁻¹u
-        x2dot = (np.einsum("bij,bj->bi", euler_rate_matrix_dot(theta, x2), w)
-                 + np.einsum("bij,bj->bi", euler_rate_matrix(theta), model + d))
+        model = gyroscopic(w, self.Jd) + self.body_torque(u) / per_member(self.Jd, w)  # g(ω) + J⁻¹u
+        x2dot = mat3vec(euler_rate_matrix_dot(theta, x2), w) + mat3vec(euler_rate_matrix(theta), model + d)
         return {"lumped_disturbance": x2dot - model}
 
     def control_signals(self, u):
