@@ -99,6 +99,22 @@ def test_ensemble_steps_in_lock_step_with_its_band(scenario_doc, kind):
     assert [(e["path"], e["value"]) for e in f["events"]] == [("lab.ensemble", 12), ("lab.ensemble", 0)]
 
 
+def test_a_comparison_started_late_catches_up_over_frames(scenario_doc):
+    from web.commands import Compare
+    from web.live_session import CATCH_UP_CHUNK
+
+    s = LiveSession(scenario_doc("demos/quadrotor_step"), seed=None)
+    s._advance(CATCH_UP_CHUNK + 100)
+    s._lab(Compare(cmd="compare", controller="main"), budget=0.0)  # one chunk, then the frames' turn
+    f = s.frame()
+    assert f["compare"]["catching_up"] and f["compare"]["step"] == CATCH_UP_CHUNK < f["step"]
+    assert s._mode() == (None, 0)  # not drawn until level
+    s._advance(1, follow_budget=None)
+    f = s.frame()
+    assert not f["compare"]["catching_up"] and f["compare"]["step"] == f["step"] and s._mode() == ("main", 0)
+    assert f["compare"]["signals"] == f["signals"]
+
+
 def test_lab_events_replay_at_their_time(scenario_doc):
     doc = scenario_doc("demos/spacecraft_slew")
     a = LiveSession(doc, seed=None)

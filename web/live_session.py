@@ -12,8 +12,9 @@ status, signals, ghost}``, with an ensemble ``ensemble: {members, median, p5, p9
 
 A comparison is a second Simulation of the same document and seed whose controller is the
 chosen option (with the chosen gains), an ensemble one batched Simulation of N dispersed
-members; both step in lock-step with the main run (to its step count after every advance),
-and every switch set on the main run is set on them too, except that the comparison keeps
+members; both step in lock-step with the main run (to its step count after every advance;
+one started mid-run catches up within a time budget per frame, ``catching_up`` and not drawn
+until it is level), and every switch set on the main run is set on them too, except that the comparison keeps
 its controller (and its chosen gains). Starting or stopping either is a ``lab.`` event of
 the session's timeline (:mod:`web.commands`), applied again at its time by a replay.
 """
@@ -35,6 +36,9 @@ FRAME_HZ = 30.0
 MAX_STEPS_PER_TICK = 5000
 STEP_CHUNK = 16  # steps between checks of the budget
 TICK_BUDGET = 0.025  # s of simulation per 1/30 s frame at most
+FOLLOW_BUDGET = 0.05  # s a frame may spend bringing a comparison or an ensemble up to the main run
+COMMAND_BUDGET = 2.0  # s a compare / ensemble command spends on that before it answers
+CATCH_UP_CHUNK = 256  # steps between checks of those budgets
 #: every signal a frame may carry (each plant kind's view carries those of its kind)
 FRAME_SIGNALS = ("q", "omega", "wheel_speed", "euler", "p", "v", "torque", "force", "rotor_thrust", "command",
                  "actuator_before_faults", "actuator_output", "attitude_error_angle", "omega_hat", "omega_error",
@@ -159,7 +163,7 @@ class LiveSession:
             self.playing = not self.playing
         elif isinstance(c, Step):
             self.playing = False
-            self._advance(c.n)
+            self._advance(c.n, follow_budget=None)  # asked for: the followers too, however long
         elif isinstance(c, Reset):
             self._reset()
         elif isinstance(c, Speed):
@@ -229,48 +233,56 @@ class LiveSession:
                                        source="ensemble")
         return Follower(sim, members=members)
 
-    def _lab(self, c) -> None:
-        """Start, change or stop the comparison or the ensemble now (an event of the timeline)."""
+    def _lab(self, c, budget: float | None = COMMAND_BUDGET) -> None:
+        """Start, change or stop the comparison or the ensemble now (an event of the timeline).
+        A new run is stepped up to the main run for ``budget`` seconds; the frames that follow
+        bring it the rest of the way (until then it is ``catching_up`` and not drawn)."""
         if isinstance(c, Compare):
             f = None if c.controller is None else self._build_compare(c)
-            self._catch_up(f, "compare")
+            self._catch_up(f, "compare", budget)
             self.compare = f
             self.lab_events.append((self.sim.t, "lab.compare", c.event_value()))
         else:
             n = c.members or 0
             f = self._build_ensemble(n) if n else None
-            self._catch_up(f, "ensemble")
+            self._catch_up(f, "ensemble", budget)
             self.ensemble = f
             self.lab_events.append((self.sim.t, "lab.ensemble", n))
         if hasattr(self, "panel"):  # the plots and scenes follow at the next frame (render)
             self.panel.sync_lab(*self._mode())
 
     def _mode(self) -> tuple[str | None, int]:
-        return (None if self.compare is None else self.compare.controller,
-                0 if self.ensemble is None else self.ensemble.members)
+        """What the scene and the charts draw: the followers that are up to the main run."""
+        return (None if not self._level(self.compare) else self.compare.controller,
+                0 if not self._level(self.ensemble) else self.ensemble.members)
 
-    def _catch_up(self, f: Follower | None, name: str) -> None:
+    def _level(self, f: Follower | None) -> bool:
+        return f is not None and (f.sim.k >= self.sim.k or f.sim.k >= f.sim.n_steps)
+
+    def _catch_up(self, f: Follower | None, name: str, budget: float | None) -> None:
+        """Step ``f`` up to the main run's step, for at most ``budget`` seconds (None: all)."""
         if f is None:
             return
+        t0 = time.perf_counter()
         while f.sim.k < self.sim.k:
             k = f.sim.k
             try:
-                f.sim.step(self.sim.k - f.sim.k)
+                f.sim.step(min(self.sim.k - f.sim.k, CATCH_UP_CHUNK))
             except ValueError as e:
                 self.errors.append(f"t = {f.sim.t:.3f} s, {name} run: {e}")
-            if f.sim.k == k:
+            if f.sim.k == k or (budget is not None and time.perf_counter() - t0 > budget):
                 break
 
-    def _follow(self) -> None:
+    def _follow(self, budget: float | None) -> None:
         for name, f in (("compare", self.compare), ("ensemble", self.ensemble)):
-            self._catch_up(f, name)
+            self._catch_up(f, name, budget)
 
-    def _apply_due_lab_events(self) -> None:
+    def _apply_due_lab_events(self, budget: float | None = COMMAND_BUDGET) -> None:
         while self._lab_i < len(self.lab_timeline) and _step_of(self.lab_timeline[self._lab_i][0], self.sim.h) <= self.sim.k:
             t, path, value = self.lab_timeline[self._lab_i]
             self._lab_i += 1
             try:
-                self._lab(lab_command(path, value))
+                self._lab(lab_command(path, value), budget)
             except (ValueError, KeyError, TypeError) as e:
                 self.errors.append(f"t = {self.sim.t:.3f} s: {path}: {e}")
                 self.playing = False
@@ -282,12 +294,14 @@ class LiveSession:
 
     # ---------------------------------------------------------------- stepping
 
-    def _advance(self, n: int) -> float:
+    def _advance(self, n: int, follow_budget: float | None = None) -> float:
+        """``n`` steps of the main run (lab events applied at their step), each follower
+        stepped after it (for ``follow_budget`` seconds at most when it is catching up)."""
         sim = self.sim
         k0 = sim.k
         end = min(sim.k + n, sim.n_steps)
         while True:
-            self._apply_due_lab_events()
+            self._apply_due_lab_events(follow_budget)
             if sim.k >= end:
                 break
             m = end - sim.k
@@ -299,9 +313,9 @@ class LiveSession:
             except ValueError as e:  # a timed event that does not apply: reported, skipped, paused
                 self.errors.append(f"t = {sim.t:.3f} s: {e}")
                 self.playing = False
-                self._follow()
+                self._follow(follow_budget)
                 return (sim.k - k0) * sim.h
-            self._follow()
+            self._follow(follow_budget)
         if sim.k >= sim.n_steps:
             self.status = "finished"
             self.playing = False
@@ -321,7 +335,7 @@ class LiveSession:
             t0, done, dt_sim = time.perf_counter(), 0, 0.0
             while done < n and self.playing:
                 k = min(STEP_CHUNK, n - done)
-                dt_sim += self._advance(k)
+                dt_sim += self._advance(k, follow_budget=FOLLOW_BUDGET)
                 done += k
                 if time.perf_counter() - t0 > TICK_BUDGET:
                     break
@@ -372,7 +386,7 @@ class LiveSession:
             cm = self.compare.sim.status[0]
             out["compare"] = {
                 "controller": self.compare.controller, "gains": self.compare.gains,
-                "status": cm.status, "step": self.compare.sim.k,
+                "status": cm.status, "step": self.compare.sim.k, "catching_up": not self._level(self.compare),
                 "signals": {k: _finite_list(sig_c[k][0]) for k in names if k in sig_c},
                 # the ghost's node in the control view's Viser scene, once drawn there
                 "ghost": scene.GHOST_NODE if scene is not None and scene.ghost is not None and scene.ghost.visible
@@ -384,6 +398,7 @@ class LiveSession:
             stats = {k: percentiles(sig_e[k]) for k in self._chart_signals(sig_e)}
             out["ensemble"] = {
                 "members": self.ensemble.members, "step": self.ensemble.sim.k,
+                "catching_up": not self._level(self.ensemble),
                 "diverged": sum(s.status == "diverged" for s in self.ensemble.sim.status),
                 "p5": {k: v[0].tolist() for k, v in stats.items()},
                 "median": {k: v[1].tolist() for k, v in stats.items()},
