@@ -2,9 +2,10 @@
 
 :class:`~sim_core.simulation.Simulation` asks :func:`not_covered` before every segment (a
 live switch can move a run in or out of what is compiled) and hands covered segments to
-:func:`advance`. Each plant family's loop is a module of :mod:`sim_core.loops`; a
-composition none of them covers runs the Python-stepped loop, through the same kernels,
-and :func:`not_covered` says why.
+:func:`advance`. Each loop is a module of :mod:`sim_core.loops`; a plant kind may have
+several (e.g. the rigid spacecraft without and with wheels), tried in order: the first that
+covers the run's current composition runs it. A composition none of them covers runs the
+Python-stepped loop, through the same kernels, and :func:`not_covered` says why.
 """
 
 from __future__ import annotations
@@ -14,34 +15,44 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from sim_core.loops import rigid_spacecraft
+from sim_core.loops import rigid_spacecraft, wheeled_spacecraft
 
 if TYPE_CHECKING:
     from sim_core.simulation import Simulation
 
-#: the compiled loops, by the plant kind each integrates
-LOOPS: dict[str, ModuleType] = {m.PLANT: m for m in (rigid_spacecraft,)}
+#: the compiled loops of each plant kind, in the order they are tried
+LOOPS: dict[str, tuple[ModuleType, ...]] = {}
+for _m in (rigid_spacecraft, wheeled_spacecraft):
+    LOOPS[_m.PLANT] = LOOPS.get(_m.PLANT, ()) + (_m,)
 
 
 def loop_for(sim: "Simulation") -> ModuleType | None:
-    return LOOPS.get(sim.plant.kind)
+    """The first loop that covers ``sim`` in its current switch state (None: none does)."""
+    return next((m for m in LOOPS.get(sim.plant.kind, ()) if m.not_covered(sim) is None), None)
 
 
 def not_covered(sim: "Simulation") -> str | None:
-    """Why ``sim`` in its current switch state cannot run compiled (None: it can)."""
-    loop = loop_for(sim)
-    if loop is None:
+    """Why ``sim`` in its current switch state cannot run compiled (None: it can): the
+    reasons of its plant kind's loops, leaving out "plant ..." (a plant variant a loop does
+    not integrate) when another loop gives a reason within its own plant variant."""
+    loops = LOOPS.get(sim.plant.kind, ())
+    if not loops:
         return f"plant {sim.plant.kind}"
-    return loop.not_covered(sim)
+    reasons = [m.not_covered(sim) for m in loops]
+    if None in reasons:
+        return None
+    inside = [r for r in reasons if not r.startswith("plant ")]
+    return "; ".join(dict.fromkeys(inside or reasons))
 
 
 def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, dict] | None:
     """Run ``n`` covered steps of ``sim``; with ``record``, the recording steps and their
     stage-1 signals."""
-    return LOOPS[sim.plant.kind].advance(sim, n, record)
+    return loop_for(sim).advance(sim, n, record)
 
 
 def warm() -> None:
     """Compile (or load) every loop's kernels (called under the kernel cache's lock)."""
-    for loop in LOOPS.values():
-        loop.warm()
+    for loops in LOOPS.values():
+        for loop in loops:
+            loop.warm()

@@ -108,7 +108,7 @@ def test_live_stepping_in_segments_matches(peer):
 
 
 @pytest.mark.parametrize("sid, reason", [
-    ("hu2017/case_a", "plant rigid_spacecraft with wheels"),
+    ("hu2011/normal", "controller adaptive_integral_sliding_mode"),
     ("xuanmung2025/flight_step", "plant quadrotor_attitude"),
     ("mehrabian2015/formation", "plant formation"),
 ])

@@ -75,6 +75,9 @@ class FiniteTimeOutputFeedback(Controller):
     plants = frozenset({"rigid_spacecraft"})
     description = "Hu & Niu 2017 finite-time output-feedback law, eq. (65)"
 
+    #: the gains in the order the compiled closed loop passes them to the kernel
+    kernel_gains = ("k1", "k2", "kappa")
+
     def command(self, t, meas, ref, states):
         w = meas["omega"]
         h_w = self.plant.wheel_momentum(meas) if self.wheel_momentum_in_h else 0.0

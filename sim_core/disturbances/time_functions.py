@@ -18,6 +18,7 @@ from typing import Annotated, Any, ClassVar, Literal, Optional, Sequence, Union
 import numpy as np
 from pydantic import BaseModel, Field, create_model
 
+from sim_core.math.compiled import gufunc, kernel
 from sim_core.registry import ComponentParams, components, register
 from sim_core.types import FiniteFloat, NonNegFloat
 
@@ -74,6 +75,18 @@ class Constant(DisturbanceTerm):
         return self.value
 
 
+@kernel
+def sinusoid_into(a, w, phi, t, out):
+    """One member's ``a ⊙ sin(ω t + φ)`` into ``out``."""
+    for i in range(out.shape[0]):
+        out[i] = a[i] * np.sin(w[i] * t + phi[i])
+
+
+@gufunc("(n),(n),(n),()->(n)")
+def _sinusoid(a, w, phi, t, out):
+    sinusoid_into(a, w, phi, t, out)
+
+
 class SinusoidParams(ComponentParams):
     kind: Literal["sinusoid"] = "sinusoid"
     amplitude: Vec
@@ -96,7 +109,7 @@ class Sinusoid(DisturbanceTerm):
         return len(p.amplitude)
 
     def __call__(self, t):
-        return self.a * np.sin(self.w * t + self.phi)
+        return _sinusoid(self.a, self.w, self.phi, float(t))
 
 
 class StepParams(ComponentParams):

@@ -101,3 +101,39 @@ def matvec_into(M, v, out):
 def matvec(M, v, out):
     """``M v`` over the last axes (a matrix per member, or one for all)."""
     matvec_into(M, v, out)
+
+
+@kernel
+def solve3_into(M, b, out, LU):
+    """One member's ``M⁻¹ b`` for a 3×3 ``M`` into ``out`` by Gaussian elimination with
+    partial pivoting (LAPACK's ``gesv`` scheme); ``LU`` (3×3) is scratch. A singular ``M``
+    gives inf/nan (caught by the divergence check)."""
+    for i in range(3):
+        out[i] = b[i]
+        for j in range(3):
+            LU[i, j] = M[i, j]
+    for c in range(3):
+        p = c
+        for r in range(c + 1, 3):
+            if abs(LU[r, c]) > abs(LU[p, c]):
+                p = r
+        if p != c:
+            for j in range(3):
+                LU[c, j], LU[p, j] = LU[p, j], LU[c, j]
+            out[c], out[p] = out[p], out[c]
+        for r in range(c + 1, 3):
+            f = LU[r, c] / LU[c, c]
+            for j in range(c + 1, 3):
+                LU[r, j] -= f * LU[c, j]
+            out[r] -= f * out[c]
+    for i in range(2, -1, -1):
+        s = out[i]
+        for j in range(i + 1, 3):
+            s -= LU[i, j] * out[j]
+        out[i] = s / LU[i, i]
+
+
+@gufunc("(i,i),(i)->(i)")
+def solve3(M, b, out):
+    """``M⁻¹ b`` over the last axes (3×3 ``M``, see :func:`solve3_into`)."""
+    solve3_into(M, b, out, np.empty((3, 3)))

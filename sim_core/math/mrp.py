@@ -12,7 +12,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from sim_core.math.compiled import gufunc, kernel
 from sim_core.math.functions import cross
-from sim_core.math.rotation import skew
 
 
 @kernel
@@ -57,16 +56,56 @@ def mrp_kinematics(s: ArrayLike, omega: ArrayLike) -> NDArray[np.float64]:
     return 0.25 * ((1.0 - s2) * omega + 2.0 * cross(s, omega) + 2.0 * s * np.sum(s * omega, -1, keepdims=True))
 
 
+@kernel
+def mrp_B_into(s, out):
+    """One member's ``B(σ) = (1 - σᵀσ) I + 2 S(σ) + 2 σ σᵀ`` into ``out`` (3×3)."""
+    c = 1.0 - (s[0] * s[0] + s[1] * s[1] + s[2] * s[2])
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = 2.0 * s[i] * s[j]
+        out[i, i] += c
+    out[0, 1] -= 2.0 * s[2]
+    out[0, 2] += 2.0 * s[1]
+    out[1, 0] += 2.0 * s[2]
+    out[1, 2] -= 2.0 * s[0]
+    out[2, 0] -= 2.0 * s[1]
+    out[2, 1] += 2.0 * s[0]
+
+
+@kernel
+def mrp_B_dot_into(s, sd, out):
+    """One member's time derivative of ``B(σ)`` along ``σ̇``,
+    ``-2 σᵀσ̇ I + 2 S(σ̇) + 2 (σ̇ σᵀ + σ σ̇ᵀ)``, into ``out`` (3×3)."""
+    c = -2.0 * (s[0] * sd[0] + s[1] * sd[1] + s[2] * sd[2])
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = 2.0 * (sd[i] * s[j] + s[i] * sd[j])
+        out[i, i] += c
+    out[0, 1] -= 2.0 * sd[2]
+    out[0, 2] += 2.0 * sd[1]
+    out[1, 0] += 2.0 * sd[2]
+    out[1, 2] -= 2.0 * sd[0]
+    out[2, 0] -= 2.0 * sd[1]
+    out[2, 1] += 2.0 * sd[0]
+
+
+@gufunc("(n)->(n,n)")
+def _mrp_B(s, out):
+    mrp_B_into(s, out)
+
+
+@gufunc("(n),(n)->(n,n)")
+def _mrp_B_dot(s, sd, out):
+    mrp_B_dot_into(s, sd, out)
+
+
 def mrp_B(s: ArrayLike) -> NDArray[np.float64]:
     """The matrix ``B(σ) = (1 - σᵀσ) I + 2 S(σ) + 2 σ σᵀ`` (so that σ̇ = B ω / 4)."""
     s = np.asarray(s, dtype=float)
-    s2 = np.sum(s * s, -1)[..., None, None]
-    return (1.0 - s2) * np.eye(3) + 2.0 * skew(s) + 2.0 * s[..., :, None] * s[..., None, :]
+    return _mrp_B(s)
 
 
 def mrp_B_dot(s: ArrayLike, s_dot: ArrayLike) -> NDArray[np.float64]:
     """Time derivative of ``B(σ)`` along ``σ̇``: ``-2 σᵀσ̇ I + 2 S(σ̇) + 2 (σ̇ σᵀ + σ σ̇ᵀ)``."""
     s = np.asarray(s, dtype=float)
-    sd = np.asarray(s_dot, dtype=float)
-    ssd = np.sum(s * sd, -1)[..., None, None]
-    return -2.0 * ssd * np.eye(3) + 2.0 * skew(sd) + 2.0 * (sd[..., :, None] * s[..., None, :] + s[..., :, None] * sd[..., None, :])
+    return _mrp_B_dot(s, np.asarray(s_dot, dtype=float))

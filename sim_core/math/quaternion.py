@@ -108,12 +108,28 @@ def quat_error(q, q_ref, out):
     quat_error_into(q, q_ref, out)
 
 
+@kernel
+def quat_exp_into(v, out):
+    """One member's ``exp([0, v]) = [cos|v|, sin|v| v/|v|]`` into ``out`` (4 values; the
+    series ``1 - |v|²/6`` for ``sin|v|/|v|`` below ``|v| = 1e-8``)."""
+    a = np.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+    sinc = 1.0 - a * a / 6.0 if a < 1e-8 else np.sin(a) / a
+    out[0] = np.cos(a)
+    for i in range(3):
+        out[i + 1] = sinc * v[i]
+
+
+@gufunc("(m),(n)->(n)")
+def _quat_exp(v, like, out):
+    quat_exp_into(v, out)
+
+
+_Q4 = np.zeros(4)
+
+
 def quat_exp(v: ArrayLike) -> NDArray[np.float64]:
     """``exp([0, v]) = [cos|v|, sin|v| v/|v|]`` (so ``quat_exp(θ n / 2)`` is a rotation by θ)."""
-    v = np.asarray(v, dtype=float)
-    a = np.linalg.norm(v, axis=-1, keepdims=True)
-    sinc = np.where(a < 1e-8, 1.0 - a**2 / 6.0, np.sin(a) / np.where(a < 1e-8, 1.0, a))
-    return np.concatenate([np.cos(a), sinc * v], -1)
+    return _quat_exp(np.asarray(v, dtype=float), _Q4)
 
 
 def quat_log(q: ArrayLike) -> NDArray[np.float64]:
@@ -138,10 +154,20 @@ def quat_to_rotvec(q: ArrayLike) -> NDArray[np.float64]:
     return 2.0 * quat_log(quat_canonical(q))
 
 
+@kernel
+def quat_angle_of(q) -> float:
+    """Rotation angle in ``[0, π]`` of one member's ``q``: ``2 atan2(|qv|, |q0|)``."""
+    return 2.0 * np.arctan2(np.sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]), abs(q[0]))
+
+
+@gufunc("(n)->()")
+def _quat_angle(q, out):
+    out[0] = quat_angle_of(q)
+
+
 def quat_angle(q: ArrayLike) -> NDArray[np.float64]:
-    """Rotation angle in ``[0, π]`` of ``q``: ``2 atan2(|qv|, |q0|)``."""
-    q = np.asarray(q, dtype=float)
-    return 2.0 * np.arctan2(np.linalg.norm(q[..., 1:], axis=-1), np.abs(q[..., 0]))
+    """Rotation angle in ``[0, π]`` of ``q`` (:func:`quat_angle_of`), over leading axes."""
+    return _quat_angle(np.asarray(q, dtype=float))
 
 
 @kernel

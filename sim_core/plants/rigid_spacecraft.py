@@ -24,7 +24,7 @@ from typing import Literal, Optional, Sequence
 import numpy as np
 from pydantic import Field, model_validator
 
-from sim_core.actuators.wheel_friction import WheelFriction, WheelFrictionParams
+from sim_core.actuators.wheel_friction import WheelFriction, WheelFrictionParams, friction_scalar
 from sim_core.math import dcm_from_quat, quat_normalize
 from sim_core.math.compiled import gufunc, kernel
 from sim_core.math.functions import cross_into, matvec
@@ -54,6 +54,46 @@ def rigid_body_derivative_into(q, w, torque, h_wheels, J, J_inv, dq, dw):
 @gufunc("(n),(m),(m),(m),(m,m),(m,m)->(n),(m)")
 def rigid_body_derivative(q, w, torque, h_wheels, J, J_inv, dq, dw):
     rigid_body_derivative_into(q, w, torque, h_wheels, J, J_inv, dq, dw)
+
+
+@kernel
+def wheel_momentum_into(G, Jw, Om, out):
+    """One member's wheel momentum in body axes, ``G J_w Ω``, into ``out`` (3)."""
+    for i in range(3):
+        s = 0.0
+        for j in range(G.shape[1]):
+            s += G[i, j] * (Jw[j] * Om[j])
+        out[i] = s
+
+
+@gufunc("(n,m),(m),(m)->(n)")
+def wheel_momentum(G, Jw, Om, out):
+    wheel_momentum_into(G, Jw, Om, out)
+
+
+@kernel
+def wheeled_body_derivative_into(q, w, Om, u, d, G, Jw, friction, J, J_inv, dq, dw, dOm, h_w, torque):
+    """One member's eqs. 6-8 with wheels into ``dq``, ``dw``, ``dOm``: motor torques ``u``
+    (one per wheel), friction ``d_f(Ω)`` with ``friction`` = (β_d, β_k, β_s, Ω_s) (all zero:
+    none), body disturbance ``d``; ``h_w`` and ``torque`` (3) receive ``G J_w Ω`` and the
+    total body torque ``d + G (u + d_f)``."""
+    wheel_momentum_into(G, Jw, Om, h_w)
+    for j in range(G.shape[1]):  # dOm holds u + d_f first
+        df = friction_scalar(Om[j], friction[0], friction[1], friction[2], friction[3]) if friction[3] > 0.0 else 0.0
+        dOm[j] = u[j] + df
+    for i in range(3):
+        s = 0.0
+        for j in range(G.shape[1]):
+            s += G[i, j] * dOm[j]
+        torque[i] = d[i] + s
+    for j in range(G.shape[1]):
+        dOm[j] = -dOm[j] / Jw[j]
+    rigid_body_derivative_into(q, w, torque, h_w, J, J_inv, dq, dw)
+
+
+@gufunc("(n),(m),(w),(w),(m),(m,w),(w),(f),(m,m),(m,m)->(n),(m),(w)")
+def wheeled_body_derivative(q, w, Om, u, d, G, Jw, friction, J, J_inv, dq, dw, dOm):
+    wheeled_body_derivative_into(q, w, Om, u, d, G, Jw, friction, J, J_inv, dq, dw, dOm, np.empty(3), np.empty(3))
 
 
 _NO_WHEELS = np.zeros(3)
@@ -120,6 +160,8 @@ class RigidSpacecraft(Plant):
             self.Omega0 = np.asarray([w.initial_speed or [0.0] * m for w in wp])
             fr = [w.friction for w in wp]
             self.friction = WheelFriction(fr) if fr[0] is not None else None
+            #: ``(B, 4)``: the friction in :func:`wheeled_body_derivative_into`'s form (zeros: none)
+            self.friction_params = self.friction.kernel_params() if self.friction is not None else np.zeros((len(wp), 4))
             self.input_shape = (m,)
         else:
             self.input_shape = (3,)
@@ -140,15 +182,10 @@ class RigidSpacecraft(Plant):
         q, w = s["q"], s["omega"]
         out = {}
         if self.wheels:
-            Om = s["wheel_speed"]
-            df = self.friction.torque(Om) if self.friction is not None else 0.0
-            h_w = matvec(self.G, self.Jw * Om)
-            torque = d + matvec(self.G, u + df)
-            out["wheel_speed"] = -(u + df) / self.Jw
-        else:
-            h_w = _NO_WHEELS
-            torque = d + u
-        out["q"], out["omega"] = rigid_body_derivative(q, w, torque, h_w, self.J, self.J_inv)
+            out["q"], out["omega"], out["wheel_speed"] = wheeled_body_derivative(
+                q, w, s["wheel_speed"], u, d, self.G, self.Jw, self.friction_params, self.J, self.J_inv)
+            return out
+        out["q"], out["omega"] = rigid_body_derivative(q, w, d + u, _NO_WHEELS, self.J, self.J_inv)
         return out
 
     def normalize(self, s):
@@ -159,13 +196,13 @@ class RigidSpacecraft(Plant):
         """``G J_w Ω`` in body axes from the (measured) wheel speeds; 0 without wheels."""
         if not self.wheels:
             return 0.0
-        return matvec(self.G, self.Jw * meas["wheel_speed"])
+        return wheel_momentum(self.G, self.Jw, meas["wheel_speed"])
 
     def angular_momentum(self, s: State) -> np.ndarray:
         """Total angular momentum in inertial axes, ``R(q)(J ω + G J_w Ω)``."""
         H = matvec(self.J, s["omega"])
         if self.wheels:
-            H = H + matvec(self.G, self.Jw * s["wheel_speed"])
+            H = H + wheel_momentum(self.G, self.Jw, s["wheel_speed"])
         return matvec(dcm_from_quat(s["q"]), H)
 
     def kinetic_energy(self, s: State) -> np.ndarray:

@@ -17,7 +17,9 @@ from typing import Literal, Optional
 import numpy as np
 from pydantic import BaseModel, Field
 
-from sim_core.math import cross, quat_canonical, quat_exp, quat_multiply
+from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.functions import cross3
+from sim_core.math.quaternion import quat_exp_into, quat_multiply_into
 from sim_core.sensors.random_streams import uniform
 from sim_core.types import NonNegFloat, PosFloat
 
@@ -32,16 +34,48 @@ class AttitudeNoiseParams(BaseModel):
     enabled: bool = True
 
 
-def _cap_direction(u_cos: np.ndarray, u_az: np.ndarray, beta: float, axis: np.ndarray) -> np.ndarray:
-    """Unit vectors uniform on the cap of half-angle β around ``axis`` (..., 3)."""
-    cb = 1.0 - u_cos * (1.0 - np.cos(beta))
-    sb = np.sqrt(np.maximum(0.0, 1.0 - cb**2))
-    ref = np.where(np.abs(axis[..., :1]) < 0.9, np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
-    a = cross(axis, ref)
-    a /= np.linalg.norm(a, axis=-1, keepdims=True)
-    b = cross(axis, a)
-    phi = 2.0 * np.pi * u_az
-    return cb[..., None] * axis + sb[..., None] * (np.cos(phi)[..., None] * a + np.sin(phi)[..., None] * b)
+@kernel
+def attitude_noise_into(rotation, beta, q, u, out, v3, dq):
+    """One member's measured attitude from ``q`` and the held uniforms ``u`` (4) into
+    ``out``: the ``rotation`` model (``q ⊗ δq``) when ``rotation`` is nonzero, else the
+    ``cone`` model (the eigenaxis of canonical ``q`` tilted within the cap of half-angle β);
+    ``v3`` (3) and ``dq`` (4) are scratch."""
+    cb = 1.0 - u[0] * (1.0 - np.cos(beta))  # cos β' ~ U[cos β, 1]
+    if rotation != 0.0:
+        z = 2.0 * u[2] - 1.0
+        az = 2.0 * np.pi * u[3]
+        r = np.sqrt(max(0.0, 1.0 - z * z))
+        half = 0.5 * np.arccos(cb)
+        v3[0], v3[1], v3[2] = half * (r * np.cos(az)), half * (r * np.sin(az)), half * z
+        quat_exp_into(v3, dq)
+        quat_multiply_into(q, dq, out)
+        return
+    sg = -1.0 if q[0] < 0 else 1.0  # canonical q (q0 >= 0)
+    q0, e0, e1, e2 = sg * q[0], sg * q[1], sg * q[2], sg * q[3]
+    s = np.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
+    if not s > 1e-12:
+        out[0], out[1], out[2], out[3] = q0, e0, e1, e2
+        return
+    e0, e1, e2 = e0 / s, e1 / s, e2 / s
+    sb = np.sqrt(max(0.0, 1.0 - cb * cb))
+    if abs(e0) < 0.9:  # a, b: an orthonormal pair across the axis e
+        a0, a1, a2 = cross3(e0, e1, e2, 1.0, 0.0, 0.0)
+    else:
+        a0, a1, a2 = cross3(e0, e1, e2, 0.0, 1.0, 0.0)
+    na = np.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
+    a0, a1, a2 = a0 / na, a1 / na, a2 / na
+    b0, b1, b2 = cross3(e0, e1, e2, a0, a1, a2)
+    phi = 2.0 * np.pi * u[1]
+    c, sn = np.cos(phi), np.sin(phi)
+    out[0] = q0
+    out[1] = s * (cb * e0 + sb * (c * a0 + sn * b0))
+    out[2] = s * (cb * e1 + sb * (c * a1 + sn * b1))
+    out[3] = s * (cb * e2 + sb * (c * a2 + sn * b2))
+
+
+@gufunc("(n),(n),(),()->(n)")
+def _attitude_noise(q, u, rotation, beta, out):
+    attitude_noise_into(rotation, beta, q, u, out, np.empty(3), np.empty(4))
 
 
 class AttitudeNoise:
@@ -60,18 +94,4 @@ class AttitudeNoise:
     def apply(self, q: np.ndarray, u: np.ndarray) -> np.ndarray:
         if not self.enabled or self.beta == 0.0:
             return q
-        if self.model == "rotation":
-            z = 2.0 * u[..., 2] - 1.0
-            az = 2.0 * np.pi * u[..., 3]
-            r = np.sqrt(np.maximum(0.0, 1.0 - z**2))
-            axis = np.stack([r * np.cos(az), r * np.sin(az), z], -1)
-            ang = np.arccos(1.0 - u[..., 0] * (1.0 - np.cos(self.beta)))
-            return quat_multiply(q, quat_exp(0.5 * ang[..., None] * axis))
-        qc = quat_canonical(q)
-        s = np.linalg.norm(qc[..., 1:], axis=-1, keepdims=True)
-        safe = s > 1e-12
-        e = qc[..., 1:] / np.where(safe, s, 1.0)
-        e = np.where(safe, e, np.array([1.0, 0, 0]))
-        e2 = _cap_direction(u[..., 0], u[..., 1], self.beta, e)
-        out = np.concatenate([qc[..., :1], s * e2], -1)
-        return np.where(safe, out, qc)
+        return _attitude_noise(q, u, 1.0 if self.model == "rotation" else 0.0, self.beta)

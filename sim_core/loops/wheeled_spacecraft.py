@@ -1,0 +1,436 @@
+"""The compiled closed loop of a rigid spacecraft with reaction wheels, a rate observer,
+attitude noise and an actuator lag (the Hu & Niu 2017 compositions, seed-000): a segment of
+steps, for every member, in machine code.
+
+Per member, RK4 stage and step it does what :meth:`Simulation._deriv` does, with the same
+kernels::
+
+    q_m   = noise(q; u_k)                  cone or rotation model, uniforms drawn per sample period
+    ω̂, a  = observer.estimate(x_obs, q_m)  finite_time_velocity (ω̂, injection) or ref23_standin_observer
+    u     = law(q_m, ω̂ or ω, q_r, ω_r)     held over control_period (sampled mode) or per stage
+    c     = sat(A u),  τ = lag or c,  u_p = D τ
+    ẋ     = [wheeled body (eqs. 6-8, friction), (c - τ)/T, observer(q_m, G u_p), –]
+    x⁺    = RK4(x, h), q⁺, q̂⁺ ← unit, divergence check (the member freezes, as in Python)
+
+The sensor's uniforms are drawn in numpy before the kernel, by the sensor's own ``sample``
+(the counter-based streams), one draw per sample period, exactly when ``Simulation._sample``
+would draw them; the kernel only indexes them. At every recording step it writes the state,
+the stage-1 command, measured attitude and disturbance; :func:`recorded_aux` rebuilds the
+stage-1 signals from them with the components' batched functions.
+
+Covered: rigid spacecraft with reaction wheels (any axes, with or without friction); a law
+in :data:`LAWS` without states (their ``kernel_gains`` name the gains in kernel order); an
+observer in :data:`OBSERVERS` (on or switched off) or none; attitude noise (either model,
+any period, on or off); allocation, saturation, lag and distribution; a disturbance of
+``constant`` and ``sinusoid`` terms (on or off); RK4. Not covered (the Python loop runs it,
+through the same kernels, and :func:`not_covered` says why): an enabled fault, a rate gyro,
+laws with states, other observers or disturbance terms, other integrators.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from sim_core.controllers.finite_time_output_feedback import finite_time_output_feedback_into
+from sim_core.controllers.mrp_feedback import mrp_feedback_into
+from sim_core.controllers.quaternion_pd import quaternion_pd_into
+from sim_core.controllers.ref23_standin import ref23_standin_into
+from sim_core.disturbances.time_functions import sinusoid_into
+from sim_core.math.compiled import kernel
+from sim_core.math.functions import clip_scalar, matvec_into
+from sim_core.math.quaternion import quat_error_into, quat_normalize_into
+from sim_core.observers.finite_time_velocity import injection_into, observer_derivative_into
+from sim_core.observers.ref23_standin import ref23_observer_derivative_into, ref23_rate_into
+from sim_core.plants.rigid_spacecraft import wheel_momentum_into, wheeled_body_derivative_into
+from sim_core.result import MemberStatus
+from sim_core.sensors.attitude_noise import attitude_noise_into
+
+if TYPE_CHECKING:
+    from sim_core.simulation import Simulation
+
+#: the plant kind this loop integrates (with wheels; sim_core.loops.rigid_spacecraft runs it without)
+PLANT = "rigid_spacecraft"
+#: laws with a kernel, by the index the kernel dispatches on
+LAWS: dict[str, int] = {"quaternion_pd": 0, "mrp_feedback": 1, "finite_time_output_feedback": 2, "ref23_standin": 3}
+#: observers with a kernel (index) and their state blocks in layout order
+OBSERVERS: dict[str, tuple[int, tuple[str, ...]]] = {
+    "finite_time_velocity": (1, ("q_hat", "omega_hat")),
+    "ref23_standin_observer": (2, ("x1_hat", "x2_hat")),
+}
+#: disturbance terms with a kernel: kind -> (index, parameter attributes in kernel order)
+TERMS: dict[str, tuple[int, tuple[str, ...]]] = {"constant": (0, ("value",)), "sinusoid": (1, ("a", "w", "phi"))}
+
+
+def not_covered(sim: "Simulation") -> str | None:
+    """Why ``sim`` in its current switch state cannot run compiled (None: it can)."""
+    plant = sim.plant
+    if not getattr(plant, "wheels", False):
+        return f"plant {plant.kind} without wheels"
+    if sim.method != "rk4":
+        return f"integrator {sim.method}"
+    law = sim.controllers[sim.active]
+    if law.kind not in LAWS:
+        return f"controller {law.kind}"
+    if any(c.state_shapes() for c in sim.controllers.values()):
+        return "a controller with states"
+    if law.command_shape != (3,):
+        return "a command that is not a body torque"
+    if sim.observer is not None:
+        if sim.observer.kind not in OBSERVERS:
+            return f"observer {sim.observer.kind}"
+        if getattr(sim.observer, "needs_true_disturbance", False):
+            return "an observer that reads the true disturbance"
+    if sim.gyro is not None:
+        return "a rate gyro"
+    if any(sim.faults.enabled):
+        return "an enabled fault"
+    if sim.disturbance.size != 3:
+        return "a disturbance that is not a body torque"
+    for term in sim.disturbance.terms:
+        if term.kind not in TERMS:
+            return f"a disturbance term {term.kind}"
+    if list(sim.layout.slices) != _blocks(sim):
+        return "state blocks beyond the plant, lag and observer"
+    return None
+
+
+def _blocks(sim: "Simulation") -> list[str]:
+    names = ["plant.q", "plant.omega", "plant.wheel_speed"]
+    if sim.chain.T > 0:
+        names.append("actuator.actuator_lag")
+    if sim.observer is not None:
+        names += [f"observer.{k}" for k in OBSERVERS[sim.observer.kind][1]]
+    return names
+
+
+def _noise_draws(sim: "Simulation", n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The attitude sensor's uniforms for steps ``sim.k .. sim.k + n - 1``, drawn as
+    ``Simulation._sample`` draws them (same counters, same calls), and the index of each
+    step's draw (0: the one held before the segment). Updates the sensor's held draw."""
+    sensor = sim.att_noise
+    B = sim.B
+    if sensor is None:
+        return np.zeros((1, B, 4)), np.zeros(n, dtype=np.int64)
+    k = np.arange(sim.k, sim.k + n)
+    if sensor.period is None:
+        counters = k
+    else:
+        counters = np.floor(k * sim.h / sensor.period + 1e-9).astype(np.int64)
+    held = sim._held["noise_q"]
+    draws = [np.zeros((B, 4)) if held is None else held]
+    idx = np.empty(n, dtype=np.int64)
+    last = sim._noise_counter["q"]
+    for j, c in enumerate(counters.tolist()):
+        if c != last:
+            last = c
+            draws.append(sensor.sample(sim.seed, sim.member_ids, c, (B, 4)))
+        idx[j] = len(draws) - 1
+    sim._noise_counter["q"] = last
+    sim._held["noise_q"] = draws[-1]
+    return np.ascontiguousarray(np.stack(draws)), idx
+
+
+def _disturbance(sim: "Simulation") -> tuple[np.ndarray, np.ndarray]:
+    """The disturbance terms as kernel codes ``(n_terms,)`` and parameters ``(n_terms, 3, B, 3)``."""
+    terms = sim.disturbance.terms if sim.disturbance.enabled else []
+    kinds = np.zeros(len(terms), dtype=np.int64)
+    params = np.zeros((len(terms), 3, sim.B, 3))
+    for i, term in enumerate(terms):
+        code, names = TERMS[term.kind]
+        kinds[i] = code
+        for j, name in enumerate(names):
+            params[i, j] = getattr(term, name)
+    return kinds, params
+
+
+def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, dict] | None:
+    """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
+    indices and their stage-1 signals (:func:`recorded_aux`)."""
+    B = sim.B
+    plant, chain, obs = sim.plant, sim.chain, sim.observer
+    law = sim.controllers[sim.active]
+    gains = np.stack([law.gains[g] for g in law.kernel_gains], axis=1)
+    law_h = 0 if law.kind == "finite_time_output_feedback" and not law.wheel_momentum_in_h else 1
+    m = plant.G.shape[1]
+    n_ch = chain.channel_shape[-1]
+    A = chain.A if chain.A is not None else np.zeros((0, 0))
+    D = chain.D if chain.D is not None else np.zeros((0, 0))
+    lim = np.broadcast_to(chain.limit, (n_ch,)).astype(float) if chain.limit is not None else np.zeros(0)
+    o_lag = 7 + m if chain.T > 0 else -1
+    o_obs = 7 + m + (n_ch if chain.T > 0 else 0)
+    obs_kind = OBSERVERS[obs.kind][0] if obs is not None else 0
+    obs_gains = obs.kernel_gains if obs is not None else np.zeros((B, 1))
+    noise = sim.att_noise
+    noise_model = 0 if noise is None or not noise.enabled or noise.beta == 0.0 else (2 if noise.model == "rotation" else 1)
+    noise_u, noise_idx = _noise_draws(sim, n)
+    d_kind, d_par = _disturbance(sim)
+    if sim._held["u_cmd"] is None:
+        sim._held["u_cmd"] = np.zeros((B, 3))
+    u_held = np.ascontiguousarray(sim._held["u_cmd"], dtype=float)
+    rec_steps = np.arange(sim.k, sim.k + n)
+    if record:
+        rec_steps = rec_steps[rec_steps % sim.record_every == 0]
+    R = len(rec_steps) if record else 0
+    rec_x = np.empty((B, R, sim.x.shape[1]))
+    rec_u = np.empty((B, R, 3))
+    rec_q = np.empty((B, R, 4))
+    rec_d = np.empty((B, R, 3))
+    div_step = np.full(B, -1, dtype=np.int64)
+    div_col = np.zeros(B, dtype=np.int64)
+    x = np.array(sim.x, order="C")  # a new array, as a Python step makes: callers may hold views of the old
+    frozen = sim.frozen.copy()
+    _segment(
+        x, n, sim.k, sim.ctrl_every or 0, LAWS[law.kind], law_h, gains, sim.ref["q"], sim.ref["omega"],
+        obs_kind, int(sim.observer_on), obs_gains, o_lag, o_obs, noise_model, float(noise.beta if noise else 0.0),
+        noise_u, noise_idx, A, lim, D, n_ch, float(chain.T), plant.G, plant.Jw, plant.friction_params,
+        plant.J, plant.J_inv, d_kind, d_par, sim.h, float(sim.limit), frozen, u_held,
+        sim.record_every if record else 0, rec_x, rec_u, rec_q, rec_d, div_step, div_col,
+    )
+    sim.x = x
+    sim._held["u_cmd"] = u_held
+    for b in np.flatnonzero(div_step >= 0):
+        t_div = float(div_step[b]) * sim.h + sim.h  # as Python: t + h at the step's start time t = k h
+        sim.status[b] = MemberStatus("diverged", sim.layout.block_of(int(div_col[b])), t_div)
+    sim.frozen = frozen
+    sim.k += n
+    sim.t = sim.k * sim.h
+    return (rec_steps, recorded_aux(sim, rec_x, rec_u, rec_q, rec_d)) if record else None
+
+
+def recorded_aux(sim: "Simulation", X: np.ndarray, U: np.ndarray, Qm: np.ndarray, Dist: np.ndarray) -> dict:
+    """The stage-1 signals of compiled recordings, as :meth:`Simulation._deriv` builds them:
+    states ``X`` (B, R, n_x), commands ``U``, measured attitudes ``Qm`` and disturbances
+    ``Dist`` on a time axis after the member axis (no fault is active in a covered run)."""
+    plant_s, lag, obs_s, ctrl_s = sim._split(X)
+    truth = sim.plant.truth(plant_s)
+    meas = dict(truth)
+    if sim.att_noise is not None:
+        meas["q"] = Qm
+    est = {}
+    if sim.observer is not None:
+        est = sim.observer.estimate(obs_s, meas)
+        if sim.observer_on:
+            meas.update(est)
+    demand = sim.chain.channels(U)
+    delivered = lag if lag is not None else demand
+    return {"truth": truth, "meas": meas, "est": est, "command": U, "delivered": delivered,
+            "before_faults": delivered, "u_plant": sim.chain.to_plant(delivered), "disturbance": Dist,
+            "controller_states": ctrl_s[sim.active]}
+
+
+def _segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w_ref, obs, obs_on, obs_gains, o_lag, o_obs,
+             noise_model, beta, noise_u, noise_idx, A, lim, D, n_ch, T, G, Jw, friction, J, J_inv, d_kind, d_par,
+             h, limit, frozen, u_held, rec_every, rec_x, rec_u, rec_q, rec_d, div_step, div_col) -> None:
+    """Call :func:`wheeled_spacecraft_segment` with its one signature: C-contiguous float64
+    arrays (``x``, ``u_held`` and the recordings are written in place and made so by the
+    caller), boolean ``frozen``, int64 index arrays, Python ints and floats (see
+    :func:`sim_core.loops.rigid_spacecraft._segment` for why one signature)."""
+    f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    i64 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
+    wheeled_spacecraft_segment(
+        x, int(n), int(k0), int(ctrl_every), int(law), int(law_h), f(gains), f(q_ref), f(w_ref), int(obs), int(obs_on),
+        f(obs_gains), int(o_lag), int(o_obs), int(noise_model), float(beta), f(noise_u), i64(noise_idx), f(A), f(lim),
+        f(D), int(n_ch), float(T), f(G), f(Jw), f(friction), f(J), f(J_inv), i64(d_kind), f(d_par), float(h),
+        float(limit), frozen, u_held, int(rec_every), rec_x, rec_u, rec_q, rec_d, div_step, div_col)
+
+
+def warm() -> None:
+    """Compile (or load) the segment kernel by calling it once on one member at rest."""
+    x = np.zeros((1, 20))
+    x[0, 0] = x[0, 13] = 1.0
+    e3 = np.eye(3)[None]
+    _segment(x, 1, 0, 0, 2, 1, np.ones((1, 3)), x[:, :4], np.zeros((1, 3)), 1, 1, np.ones((1, 5)), 10, 13, 1, 0.01,
+             np.full((1, 1, 4), 0.5), np.zeros(1), np.eye(3), np.ones(3), np.zeros((0, 0)), 3, 0.05, np.eye(3),
+             np.ones((1, 3)), np.ones((1, 4)), e3, e3, np.ones(1), np.zeros((1, 3, 1, 3)), 0.01, 1e6,
+             np.zeros(1, dtype=bool), np.zeros((1, 3)), 1, np.empty((1, 1, 20)), np.empty((1, 1, 3)),
+             np.empty((1, 1, 4)), np.empty((1, 1, 3)), np.full(1, -1, dtype=np.int64), np.zeros(1, dtype=np.int64))
+
+
+@kernel
+def _measure_estimate(q, ob1, ob2, nu, noise_model, beta, obs, og, qm, w_est, inj, qt, v3, M, LU):
+    """The stage's measured attitude ``qm`` and, with an observer, its rate estimate ``w_est``
+    and (finite_time_velocity) injection ``inj`` (``Simulation._measure``)."""
+    if noise_model > 0:
+        attitude_noise_into(1.0 if noise_model == 2 else 0.0, beta, q, nu, qm, v3, qt)
+    else:
+        for i in range(4):
+            qm[i] = q[i]
+    if obs == 1:  # ob1, ob2 = q̂, ω̂
+        quat_error_into(qm, ob1, qt)
+        injection_into(qt, og[3], og[1], 2.0 * og[4] - 1.0, inj)
+        for i in range(3):
+            w_est[i] = ob2[i]
+    elif obs == 2:  # ob1, ob2 = x̂1, x̂2
+        ref23_rate_into(qm, ob2, w_est, M, LU)
+
+
+@kernel
+def _command(law, law_h, qm, w, qr, wr, g, J, h_w, inj, zero3, out, qe, V, Ms):
+    if law == 0:
+        quaternion_pd_into(qm, w, qr, wr, g[0], g[1], out, qe)
+    elif law == 1:
+        mrp_feedback_into(qm, w, qr, wr, g[0], g[1], out, qe)
+    elif law == 2:
+        finite_time_output_feedback_into(qm, w, qr, wr, g[0], g[1], g[2], J, h_w if law_h else zero3, inj, out, qe,
+                                         V[0], V[1])
+    else:
+        ref23_standin_into(qm, w, qr, wr, g[0], g[1], g[2], J, h_w, out, qe, V, Ms)
+
+
+@kernel
+def _derivative(X, K, qm, u, t, cfg, P, S):
+    """ẋ of one member (state blocks ``X``, derivative blocks ``K``) under command ``u`` at
+    time ``t``: the actuator chain (allocation, saturation, lag, distribution; as
+    ``ActuatorChain``), the disturbance, the wheeled body and the observer on the measured
+    attitude ``qm`` and the delivered body torque. Calls take the arguments grouped in
+    tuples: an inlined call with more than 30 arguments does not compile."""
+    q, w, Om, lag, ob1, ob2 = X
+    dq, dw, dOm, dlag, dob1, dob2 = K
+    noise_model, beta, obs, law, law_h, n_ch, T, b = cfg
+    A, lim, D, G, Jw, fr, J, J_inv, d_kind, d_par, og, g, qr, wr = P
+    w_est, inj, zero3, dem, tau, u_p, d, tb, h_w, qt, v3, V, Ms, LU = S
+    for i in range(n_ch):
+        if A.shape[0] > 0:
+            c = 0.0
+            for j in range(3):
+                c += A[i, j] * u[j]
+        else:
+            c = u[i]
+        dem[i] = clip_scalar(c, lim[i]) if lim.shape[0] > 0 else c
+    for i in range(n_ch):
+        tau[i] = lag[i] if T > 0.0 else dem[i]
+    if D.shape[0] > 0:
+        matvec_into(D, tau, u_p)
+    else:
+        for i in range(n_ch):
+            u_p[i] = tau[i]
+    for i in range(3):  # Disturbance.__call__: 0 + Σ terms
+        d[i] = 0.0
+    for k in range(d_kind.shape[0]):
+        if d_kind[k] == 0:
+            for i in range(3):
+                d[i] = d[i] + d_par[k, 0, b, i]
+        else:
+            sinusoid_into(d_par[k, 0, b], d_par[k, 1, b], d_par[k, 2, b], t, v3)
+            for i in range(3):
+                d[i] = d[i] + v3[i]
+    wheeled_body_derivative_into(q, w, Om, u_p, d, G, Jw, fr, J, J_inv, dq, dw, dOm, h_w, v3)
+    if T > 0.0:
+        for i in range(n_ch):
+            dlag[i] = (dem[i] - lag[i]) / T  # ActuatorChain.lag_derivative
+    if obs > 0:
+        matvec_into(G, u_p, tb)  # the delivered body torque (control_signals' "torque")
+        if obs == 1:
+            observer_derivative_into(ob1, ob2, qm, tb, h_w, J, J_inv, og, dob1, dob2, qt, v3)
+        else:
+            ref23_observer_derivative_into(qm, ob1, ob2, tb, h_w, J, J_inv, og, dob1, dob2, V, Ms)
+
+
+@kernel
+def _views(v, m, o_lag, n_ch, o_obs, n_ob1, n_ob, nolag):
+    """The blocks of a state-sized vector: q, ω, Ω, lag (or ``nolag``), observer 1 and 2."""
+    lag = v[o_lag:o_lag + n_ch] if o_lag >= 0 else nolag
+    return v[0:4], v[4:7], v[7:7 + m], lag, v[o_obs:o_obs + n_ob1], v[o_obs + n_ob1:o_obs + n_ob]
+
+
+@kernel
+def _stage(X, K, t, cmd, nu, us, w_c, inj_c, qm, cfg, P, S):
+    """One RK4 stage at the state viewed as ``X`` and time ``t``: measure, estimate, the
+    command when ``cmd`` (into ``us``), the derivative into ``K``."""
+    q, w, Om, lag, ob1, ob2 = X
+    noise_model, beta, obs, law, law_h, n_ch, T, b = cfg
+    A, lim, D, G, Jw, fr, J, J_inv, d_kind, d_par, og, g, qr, wr = P
+    w_est, inj, zero3, dem, tau, u_p, d, tb, h_w, qt, v3, V, Ms, LU = S
+    _measure_estimate(q, ob1, ob2, nu, noise_model, beta, obs, og, qm, w_est, inj, qt, v3, Ms[0], LU)
+    if cmd:
+        wheel_momentum_into(G, Jw, Om, h_w)
+        _command(law, law_h, qm, w_c, qr, wr, g, J, h_w, inj_c, zero3, us, qt, V, Ms)
+    _derivative(X, K, qm, us, t, cfg, P, S)
+
+
+@kernel
+def wheeled_spacecraft_segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w_ref, obs, obs_on, obs_gains, o_lag,
+                               o_obs, noise_model, beta, noise_u, noise_idx, A, lim, D, n_ch, T, G, Jw, friction, J,
+                               J_inv, d_kind, d_par, h, limit, frozen, u_held, rec_every, rec_x, rec_u, rec_q, rec_d,
+                               div_step, div_col):
+    """``n`` RK4 steps from step ``k0`` for every member of ``x`` (B, n_x), in place. Views
+    are taken outside the step loop: a slice in the loop costs more than the step's math."""
+    B, NX = x.shape[0], x.shape[1]
+    m = G.shape[1]
+    n_ob = 7 if obs == 1 else (6 if obs == 2 else 0)
+    n_ob1 = 4 if obs == 1 else (3 if obs == 2 else 0)
+    xs = np.empty(NX)  # the stage's state
+    xn = np.empty(NX)
+    ks = np.empty((4, NX))
+    qm, w_est, inj, zero3, u = np.empty(4), np.empty(3), np.zeros(3), np.zeros(3), np.empty(3)
+    S = (w_est, inj, zero3, np.empty(max(n_ch, 1)), np.empty(max(n_ch, 1)), np.empty(max(m, n_ch, 1)), np.empty(3),
+         np.empty(3), np.empty(3), np.empty(4), np.empty(3), np.empty((5, 3)), np.empty((3, 3, 3)), np.empty((3, 3)))
+    d = S[6]
+    nolag = np.empty(0)
+    X = _views(xs, m, o_lag, n_ch, o_obs, n_ob1, n_ob, nolag)
+    k1, k2, k3, k4 = ks[0], ks[1], ks[2], ks[3]
+    KS = (_views(k1, m, o_lag, n_ch, o_obs, n_ob1, n_ob, nolag), _views(k2, m, o_lag, n_ch, o_obs, n_ob1, n_ob, nolag),
+          _views(k3, m, o_lag, n_ch, o_obs, n_ob1, n_ob, nolag), _views(k4, m, o_lag, n_ch, o_obs, n_ob1, n_ob, nolag))
+    qn, qhn = xn[0:4], xn[o_obs:o_obs + 4]
+    sampled = ctrl_every > 0
+    cont = not sampled
+    inj_c = inj if obs == 1 and obs_on != 0 else zero3
+    w_c = w_est if obs > 0 and obs_on != 0 else X[1]
+    half = 0.5 * h
+    sixth = h / 6.0
+    for b in range(B):
+        xb = x[b]
+        cfg = (noise_model, beta, obs, law, law_h, n_ch, T, b)
+        P = (A, lim, D, G, Jw[b], friction[b], J[b], J_inv[b], d_kind, d_par, obs_gains[b], gains[b], q_ref[b], w_ref[b])
+        us = u_held[b] if sampled else u
+        r = 0
+        for j in range(n):
+            k = k0 + j
+            t = k * h
+            nu = noise_u[noise_idx[j], b]
+            for s in range(4):  # RK4 (same stage order and sums as sim_core.integrators.rk4)
+                if s == 0:
+                    for i in range(NX):
+                        xs[i] = xb[i]
+                elif s < 3:
+                    kp = ks[s - 1]
+                    for i in range(NX):
+                        xs[i] = xb[i] + half * kp[i]
+                else:
+                    for i in range(NX):
+                        xs[i] = xb[i] + h * k3[i]
+                ts = t if s == 0 else (t + half if s < 3 else t + h)
+                _stage(X, KS[s], ts, cont or (s == 0 and k % ctrl_every == 0), nu, us, w_c, inj_c, qm, cfg, P, S)
+                if s == 0:
+                    if rec_every > 0 and k % rec_every == 0:
+                        for i in range(NX):
+                            rec_x[b, r, i] = xb[i]
+                        for i in range(3):
+                            rec_u[b, r, i] = us[i]
+                            rec_d[b, r, i] = d[i]
+                        for i in range(4):
+                            rec_q[b, r, i] = qm[i]
+                        r += 1
+                    if frozen[b]:
+                        break
+            if frozen[b]:
+                continue
+            for i in range(NX):
+                xn[i] = xb[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
+            quat_normalize_into(qn, qn)
+            if obs == 1:
+                quat_normalize_into(qhn, qhn)
+            bad = -1
+            for i in range(NX):
+                if not (np.isfinite(xn[i]) and abs(xn[i]) < limit):
+                    bad = i
+                    break
+            if bad >= 0:
+                frozen[b] = True
+                div_step[b] = k
+                div_col[b] = bad
+                continue
+            for i in range(NX):
+                xb[i] = xn[i]
