@@ -6,9 +6,11 @@ client toggles the observer every 2 s (staggered across clients) and times the f
 whose switches show the new value. Per session: pace = simulated seconds / wall seconds over
 the window (target within 5% of 1), frames per second received (target 30); over all
 toggles: p50 / p95 latency (target p95 < 100 ms). ``--sweep`` repeats for several N and
-reports the largest N meeting both targets.
+reports the largest N meeting both targets. ``--compare-half`` turns compare mode on in every
+other session (the scenario's ``pd_like`` option as a second run in lock-step, drawn as a
+ghost and a second trace), so that half the sessions step two simulations.
 
-``python bench/bench_classroom.py [--sessions 20] [--seconds 20] [--sweep 5,10,15,20,25]``
+``python bench/bench_classroom.py [--sessions 20] [--seconds 20] [--sweep 5,10,15,20,25] [--compare-half]``
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ sys.path.insert(0, str(ROOT))
 from tests.helpers import LabServer  # noqa: E402
 
 SCENARIO = "hu2017/case_c"
+COMPARE_WITH = "pd_like"  # one of the scenario's controller_options
 
 
 def open_session(srv) -> tuple[str, str]:
@@ -74,14 +77,30 @@ async def run_clients(srv, sessions, warmup, seconds):
     return await asyncio.gather(*tasks)
 
 
-def measure(n: int, warmup: float, seconds: float) -> dict:
+def start_compare(srv, sid, token) -> None:
+    r = httpx.post(f"{srv.url}/api/live/{sid}/command", params={"token": token},
+                   json={"cmd": "compare", "controller": COMPARE_WITH}, timeout=60)
+    if r.status_code != 200 or not r.json().get("ok"):
+        raise RuntimeError(f"starting the comparison: {r.status_code} {r.text[:300]}")
+
+
+def measure(n: int, warmup: float, seconds: float, compare_half: bool = False) -> dict:
     with tempfile.TemporaryDirectory() as d:
         srv = LabServer(Path(d), "--workers", "1", "--max-sessions", str(n), "--max-sessions-per-client", str(n),
-                        "--idle-timeout", "600").start()
+                        "--idle-timeout", "600", start_timeout=180.0)
         try:
+            srv.start()
             t0 = time.perf_counter()
-            sessions = [open_session(srv) for _ in range(n)]
+            sessions = []
+            for i in range(n):
+                sessions.append(open_session(srv))
+                if compare_half and i % 2 == 0:  # from the start, as a teacher would
+                    start_compare(srv, *sessions[-1])
             opened = time.perf_counter() - t0
+            for sid, token in sessions:  # all from t = 0, so none ends (50 s) inside a slow opening
+                for cmd in ("reset", "play"):  # a finished run stays paused after its reset
+                    httpx.post(f"{srv.url}/api/live/{sid}/command", params={"token": token}, json={"cmd": cmd},
+                               timeout=60)
             results = asyncio.run(run_clients(srv, sessions, warmup, seconds))
         finally:
             srv.stop()
@@ -92,7 +111,7 @@ def measure(n: int, warmup: float, seconds: float) -> dict:
         rates.append((len(frames) - 1) / (w1 - w0))
         lat += latencies
     lat = np.asarray(lat) * 1e3
-    row = {"sessions": n, "open_s": opened, "pace_min": min(paces), "pace_max": max(paces),
+    row = {"sessions": n, "compare": (n + 1) // 2 if compare_half else 0, "open_s": opened, "pace_min": min(paces), "pace_max": max(paces),
            "frames_per_s_min": min(rates), "toggles": int(lat.size),
            "latency_p50_ms": float(np.percentile(lat, 50)) if lat.size else float("nan"),
            "latency_p95_ms": float(np.percentile(lat, 95)) if lat.size else float("nan")}
@@ -107,15 +126,17 @@ def main() -> int:
     ap.add_argument("--seconds", type=float, default=20.0)
     ap.add_argument("--warmup", type=float, default=5.0)
     ap.add_argument("--sweep", default=None, help="comma-separated session counts")
+    ap.add_argument("--compare-half", action="store_true",
+                    help=f"compare mode on in every other session (with {COMPARE_WITH!r})")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     counts = [int(c) for c in args.sweep.split(",")] if args.sweep else [args.sessions]
     rows = []
     for n in counts:
-        row = measure(n, args.warmup, args.seconds)
+        row = measure(n, args.warmup, args.seconds, args.compare_half)
         rows.append(row)
         if not args.json:
-            print(f"{n:3d} sessions: opened in {row['open_s']:.1f} s; pace {row['pace_min']:.3f}-{row['pace_max']:.3f}; "
+            print(f"{n:3d} sessions ({row['compare']} comparing): opened in {row['open_s']:.1f} s; pace {row['pace_min']:.3f}-{row['pace_max']:.3f}; "
                   f"frames/s >= {row['frames_per_s_min']:.1f}; toggle latency p50 {row['latency_p50_ms']:.0f} ms, "
                   f"p95 {row['latency_p95_ms']:.0f} ms over {row['toggles']} toggles; meets targets: {row['meets']}",
                   flush=True)
