@@ -2,9 +2,10 @@
 
 :class:`~sim_core.simulation.Simulation` asks :func:`not_covered` before every segment (a
 live switch can move a run in or out of what is compiled) and hands covered segments to
-:func:`advance`. Each plant family's loop is a module of :mod:`sim_core.loops`; a
-composition none of them covers runs the Python-stepped loop, through the same kernels,
-and :func:`not_covered` says why.
+:func:`advance`. Each loop is a module of :mod:`sim_core.loops`; a plant kind may have
+several (e.g. the rigid spacecraft without and with wheels), tried in order: the first that
+covers the run's current composition runs it. A composition none of them covers runs the
+Python-stepped loop, through the same kernels, and :func:`not_covered` says why.
 """
 
 from __future__ import annotations
@@ -12,31 +13,40 @@ from __future__ import annotations
 from types import ModuleType
 from typing import TYPE_CHECKING
 
-from sim_core.loops import Segment, rigid_spacecraft
+from sim_core.loops import Segment, rigid_spacecraft, wheeled_spacecraft
 
 if TYPE_CHECKING:
     from sim_core.simulation import Simulation
 
-#: the compiled loops, by the plant kind each integrates
-LOOPS: dict[str, ModuleType] = {m.PLANT: m for m in (rigid_spacecraft,)}
+#: the compiled loops of each plant kind, in the order they are tried
+LOOPS: dict[str, tuple[ModuleType, ...]] = {}
+for _m in (rigid_spacecraft, wheeled_spacecraft):
+    LOOPS[_m.PLANT] = LOOPS.get(_m.PLANT, ()) + (_m,)
 
 
 def loop_for(sim: "Simulation") -> ModuleType | None:
-    return LOOPS.get(sim.plant.kind)
+    """The first loop that covers ``sim`` in its current switch state (None: none does)."""
+    return next((m for m in LOOPS.get(sim.plant.kind, ()) if m.not_covered(sim) is None), None)
 
 
 def not_covered(sim: "Simulation") -> str | None:
-    """Why ``sim`` in its current switch state cannot run compiled (None: it can)."""
-    loop = loop_for(sim)
-    if loop is None:
+    """Why ``sim`` in its current switch state cannot run compiled (None: it can): the
+    reasons of its plant kind's loops, leaving out "plant ..." (a plant variant a loop does
+    not integrate) when another loop gives a reason within its own plant variant."""
+    loops = LOOPS.get(sim.plant.kind, ())
+    if not loops:
         return f"plant {sim.plant.kind}"
-    return loop.not_covered(sim)
+    reasons = [m.not_covered(sim) for m in loops]
+    if None in reasons:
+        return None
+    inside = [r for r in reasons if not r.startswith("plant ")]
+    return "; ".join(dict.fromkeys(inside or reasons))
 
 
 def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     """Run ``n`` covered steps of ``sim``; with ``record``, the segment carries the recording
     steps and their stage-1 signals. ``sim`` is read, never written: the caller applies it."""
-    return LOOPS[sim.plant.kind].advance(sim, n, record)
+    return loop_for(sim).advance(sim, n, record)
 
 
 def metrics_in_loop(sim: "Simulation", stream) -> bool:
@@ -50,7 +60,7 @@ def metrics_in_loop(sim: "Simulation", stream) -> bool:
 def advance_with_metrics(sim: "Simulation", n: int, keep_every: int, stream) -> Segment:
     """Run ``n`` covered steps, sampling the metrics into ``stream`` in the loop and keeping
     every ``keep_every``-th step's stage-1 signals."""
-    return LOOPS[sim.plant.kind].advance_with_metrics(sim, n, keep_every, stream)
+    return loop_for(sim).advance_with_metrics(sim, n, keep_every, stream)
 
 
 def warm() -> None:
@@ -58,5 +68,6 @@ def warm() -> None:
     from sim_core import streaming_metrics
 
     streaming_metrics.warm()
-    for loop in LOOPS.values():
-        loop.warm()
+    for loops in LOOPS.values():
+        for loop in loops:
+            loop.warm()

@@ -314,6 +314,7 @@ class Simulation:
         """Take a compiled segment's outputs as this simulation's state; its recording."""
         self.x = seg.x
         self._held.update(seg.held)
+        self._noise_counter.update(seg.counters)
         for b, col, t in seg.diverged:
             self.status[b] = MemberStatus("diverged", self.layout.block_of(col), t)
         self.frozen = seg.frozen

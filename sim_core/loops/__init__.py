@@ -39,3 +39,5 @@ class Segment:
     #: recording steps and their stage-1 signals (None: nothing recorded)
     steps: np.ndarray | None = None
     aux: dict | None = None
+    #: sensor sample counters after it (the period a held noise draw belongs to), by sensor
+    counters: dict[str, int] = field(default_factory=dict)

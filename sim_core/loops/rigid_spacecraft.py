@@ -128,9 +128,8 @@ def _advance(sim: "Simulation", n: int, rec_every: int, stream: MetricStream | N
     A = chain.A if chain.A is not None else np.zeros((0, 0))
     D = chain.D if chain.D is not None else np.zeros((0, 0))
     lim = np.broadcast_to(chain.limit, (n_ch,)).astype(float) if chain.limit is not None else np.zeros(0)
-    if sim._held["u_cmd"] is None:
-        sim._held["u_cmd"] = np.zeros((B, 3))
-    u_held = np.ascontiguousarray(sim._held["u_cmd"], dtype=float)
+    held = sim._held["u_cmd"]
+    u_held = np.zeros((B, 3)) if held is None else np.array(held, dtype=float, order="C")
     rec_steps = np.arange(sim.k, sim.k + n)
     if rec_every:
         rec_steps = rec_steps[rec_steps % rec_every == 0]

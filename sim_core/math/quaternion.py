@@ -108,12 +108,28 @@ def quat_error(q, q_ref, out):
     quat_error_into(q, q_ref, out)
 
 
+@kernel
+def quat_exp_into(v, out):
+    """One member's ``exp([0, v]) = [cos|v|, sin|v| v/|v|]`` into ``out`` (4 values; the
+    series ``1 - |v|²/6`` for ``sin|v|/|v|`` below ``|v| = 1e-8``)."""
+    a = np.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+    sinc = 1.0 - a * a / 6.0 if a < 1e-8 else np.sin(a) / a
+    out[0] = np.cos(a)
+    for i in range(3):
+        out[i + 1] = sinc * v[i]
+
+
+@gufunc("(m),(n)->(n)")
+def _quat_exp(v, like, out):
+    quat_exp_into(v, out)
+
+
+_Q4 = np.zeros(4)
+
+
 def quat_exp(v: ArrayLike) -> NDArray[np.float64]:
     """``exp([0, v]) = [cos|v|, sin|v| v/|v|]`` (so ``quat_exp(θ n / 2)`` is a rotation by θ)."""
-    v = np.asarray(v, dtype=float)
-    a = np.linalg.norm(v, axis=-1, keepdims=True)
-    sinc = np.where(a < 1e-8, 1.0 - a**2 / 6.0, np.sin(a) / np.where(a < 1e-8, 1.0, a))
-    return np.concatenate([np.cos(a), sinc * v], -1)
+    return _quat_exp(np.asarray(v, dtype=float), _Q4)
 
 
 def quat_log(q: ArrayLike) -> NDArray[np.float64]:
