@@ -30,9 +30,28 @@ class ControlPanel:
     def _set(self, path: str):
         return lambda v: self.command({"cmd": "set", "path": path, "value": v})
 
+    def _widget(self, spec, value):
+        """The widget for one switch (:class:`sim_core.switches.SwitchSpec`): a dropdown for a
+        choice, a checkbox for a toggle or a graph link, a slider for a number (and for the
+        first value of a ranged vector, e.g. a fault's); unranged vectors have no widget."""
+        gui, p = self.gui, spec.path
+        if spec.kind == "choice":
+            return self._on(gui.add_dropdown(spec.label, spec.choices, initial_value=value), self._set(p))
+        if spec.kind == "bool":
+            return self._on(gui.add_checkbox(spec.label, bool(value)), self._set(p))
+        if spec.kind == "link":
+            return self._on(gui.add_checkbox(spec.label, bool(value)),
+                            lambda v: self.command({"cmd": "set", "path": p, "value": 1.0 if v else 0.0}))
+        if spec.low is None or spec.high is None:
+            return None
+        first = value[0] if isinstance(value, list) else value
+        if isinstance(value, list) and not value:
+            return None
+        return self._on(gui.add_slider(spec.label, spec.low, spec.high, (spec.high - spec.low) / 200.0, float(first)),
+                        self._set(p))
+
     def _build(self) -> None:
         gui, sim = self.gui, self.sim
-        sw = sim.switches()
         with gui.add_folder("Run"):
             self.play = gui.add_button("Play / pause")
             self.play.on_click(lambda _: self.command({"cmd": "toggle"}))
@@ -40,59 +59,16 @@ class ControlPanel:
             gui.add_button("Reset").on_click(lambda _: self.command({"cmd": "reset"}))
             self.speed = self._on(gui.add_dropdown("Speed (x real time)", SPEEDS, initial_value="1"),
                                   lambda v: self.command({"cmd": "speed", "value": float(v)}))
-        with gui.add_folder("Controller"):
-            names = list(sim.controllers)
-            self.handles["controller"] = self._on(gui.add_dropdown("Controller", names, initial_value=sw["controller"]),
-                                                  self._set("controller"))
-            if sim.observer is not None:
-                self.handles["observer"] = self._on(gui.add_checkbox(f"Observer ({sim.observer.kind})", sw["observer"]),
-                                                    self._set("observer"))
-            for path, v in sw.items():
-                law = sim.controllers["main" if path.startswith("controller.") else path.split(".")[1]] \
-                    if path.startswith(("controller.", "controller_options.")) else None
-                if law is not None and isinstance(v, str) and path.split(".")[-1] in law.options:
-                    label = path.replace("controller_options.", "").replace("controller.", "main.")
-                    self.handles[path] = self._on(
-                        gui.add_dropdown(label, list(law.options[path.split(".")[-1]]), initial_value=v), self._set(path))
-                    continue
-                if (path.startswith("controller.") or path.startswith("controller_options.")) and isinstance(v, float):
-                    hi = max(1.0, abs(v) * 4.0)
-                    self.handles[path] = self._on(
-                        gui.add_slider(path.replace("controller_options.", "").replace("controller.", "main."),
-                                       0.0, hi, hi / 200.0, v), self._set(path))
-        if sim.faults.names:
-            with gui.add_folder("Faults"):
-                for i, name in enumerate(sim.faults.names):
-                    p = f"faults.{name}"
-                    self.handles[p + ".enabled"] = self._on(
-                        gui.add_checkbox(f"{name} ({sim.faults.kind[i]})", sw[p + ".enabled"]), self._set(p + ".enabled"))
-                    vals = sw[p + ".value"]
-                    if sim.faults.kind[i] != "outage" and vals:
-                        lo, hi = (0.0, 1.0) if sim.faults.kind[i] == "loss_of_effectiveness" else (-2.0, 2.0)
-                        self.handles[p + ".value"] = self._on(
-                            gui.add_slider(f"{name} value", lo, hi, 0.01, float(vals[0])), self._set(p + ".value"))
-        with gui.add_folder("Noise and disturbance"):
-            for path in ("sensors.attitude_noise.enabled", "sensors.rate_gyro.enabled", "disturbance.enabled"):
-                if path in sw:
-                    self.handles[path] = self._on(gui.add_checkbox(path.split(".")[-2].replace("_", " "), sw[path]),
-                                                  self._set(path))
-            if "sensors.attitude_noise.model" in sw:
-                p = "sensors.attitude_noise.model"
-                self.handles[p] = self._on(gui.add_dropdown("noise model", ["cone", "rotation"], initial_value=sw[p]),
-                                           self._set(p))
-            if "sensors.attitude_noise.half_angle_deg" in sw:
-                p = "sensors.attitude_noise.half_angle_deg"
-                self.handles[p] = self._on(gui.add_slider("noise half-angle (deg)", 0.0, 1.0, 0.01, sw[p]), self._set(p))
-        graph = [p for p in sw if p.startswith("graph.")]
-        if graph:
-            with gui.add_folder("Graph links"):
-                for p in graph:
-                    parts = p.split(".")
-                    label = (f"link SC{int(parts[2]) + 1}-SC{int(parts[3]) + 1}" if parts[1] == "edge"
-                             else f"SC{int(parts[2]) + 1} sees the reference")
-                    self.handles[p] = self._on(gui.add_checkbox(label, bool(sw[p])),
-                                               lambda v, p=p: self.command({"cmd": "set", "path": p,
-                                                                            "value": (1.0 if v else 0.0) if "edge" in p else v}))
+        groups: dict[str, list] = {}
+        for sw_ in sim.switch_table().values():  # the switches as their components declare them
+            if sw_.spec.listed:
+                groups.setdefault(sw_.spec.group, []).append(sw_)
+        for group, items in groups.items():
+            with gui.add_folder(group):
+                for sw_ in items:
+                    h = self._widget(sw_.spec, sw_.get())
+                    if h is not None:
+                        self.handles[sw_.spec.path] = h
         with gui.add_folder("Compare and Monte Carlo"):
             # a second run of the same scenario, seed, faults and events with another controller
             # (or the same law with other gains), drawn as a ghost; and a live Monte Carlo cloud
