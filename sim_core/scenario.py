@@ -197,6 +197,58 @@ class Figure(_Model):
     ylabel: str = ""
 
 
+class DisplayName(_Model):
+    """How the lab names one component: a short label and a one-line description."""
+
+    label: str = Field(min_length=1, max_length=120, description="e.g. 'Proposed: finite-time observer (19)-(20) + law (65)'")
+    description: str = Field(default="", max_length=400, description="one line: what it is, where it comes from")
+
+
+class GainName(_Model):
+    """How the lab shows one gain: its symbol, its unit and the equation it comes from."""
+
+    symbol: str = Field(min_length=1, max_length=40, description="e.g. 'k₁'")
+    unit: str = Field(min_length=1, max_length=40, description="e.g. 'N·m', '1/s'; '1' for a dimensionless gain")
+    equation: Optional[str] = Field(default=None, max_length=80, description="e.g. '(65)', 'Table 2', 'ours'")
+    description: str = Field(default="", max_length=200)
+
+
+class ComponentNames(DisplayName):
+    gains: dict[str, GainName] = Field(default={}, description="by parameter name of this component kind")
+
+
+class Display(_Model):
+    """Display names of a scenario's components (the file's names stay the API paths).
+
+    A law's or an observer's names are given by its kind, so that a variant switching the
+    main law to another kind shows that kind's names; ``controllers`` names a controller by
+    its switch name (``main`` or a ``controller_options`` key) where the kind's label is not
+    enough (two uses of one law)."""
+
+    laws: dict[str, ComponentNames] = Field(default={}, description="by controller kind: its label and its gains")
+    observers: dict[str, ComponentNames] = Field(default={}, description="by observer kind")
+    controllers: dict[str, DisplayName] = Field(
+        default={}, description="by controller name (main or a controller_options key): overrides the law's label")
+    faults: dict[str, DisplayName] = Field(
+        default={}, description="by fault name (names of faults a variant brings are allowed: a variant replaces "
+        "the fault list but cannot take names away from this mapping)")
+
+    @model_validator(mode="after")
+    def _known_kinds(self):
+        for family, entries in (("controller", self.laws), ("observer", self.observers)):
+            known = components(family)
+            where = "laws" if family == "controller" else "observers"
+            for kind, names in entries.items():
+                if kind not in known:
+                    raise ValueError(f"display.{where}.{kind}: no {family} kind {kind!r}; known: {sorted(known)}")
+                params = [n for n in component(family, kind).Params.model_fields if n != "kind"]
+                for g in names.gains:
+                    if g not in params:
+                        raise ValueError(f"display.{where}.{kind}.gains.{g}: {family} {kind!r} has no parameter "
+                                         f"{g!r}; parameters: {params}")
+        return self
+
+
 class Event(_Model):
     t: NonNegFloat
     path: str
@@ -232,6 +284,7 @@ class Scenario(_Model):
         "mapping it replaces unless it names a different component kind",
     )
     figures: list[Figure] = []
+    display: Display = Field(default=Display(), description="display names of the laws, observers, faults and gains")
 
     @model_validator(mode="after")
     def _compatible(self):
@@ -249,6 +302,10 @@ class Scenario(_Model):
         names = [m.name for m in self.metrics]
         if len(set(names)) != len(names):
             raise ValueError("metrics: names must be unique")
+        controllers = ["main", *self.controller_options]
+        for name in self.display.controllers:
+            if name not in controllers:
+                raise ValueError(f"display.controllers.{name}: no controller {name!r}; this scenario has {controllers}")
         return self
 
 

@@ -24,3 +24,18 @@ metrics:
   - {name: fuel, kind: effort, signal: force}
 dispersions:
   - {path: plant.initial.p, distribution: normal, std: 1.0}
+# How the lab names the laws, faults and gains (the names above stay the API paths).
+display:
+  laws:
+    pose_pd:
+      label: "Dual-quaternion pose PD (demo)"
+      description: "a PD on the chaser's position and attitude relative to the target"
+      gains:
+        kp_position: {symbol: "k_p", unit: "N/m", equation: "demo value"}
+        kd_position: {symbol: "k_v", unit: "N·s/m", equation: "demo value"}
+        kp_attitude: {symbol: "k_q", unit: "N·m/rad", equation: "demo value"}
+        kd_attitude: {symbol: "k_ω", unit: "N·m·s/rad", equation: "demo value"}
+  faults:
+    force_loss:
+      label: "Thruster force loss"
+      description: "the force channels at 60 %, 80 % and 75 % from t = 20 s (off by default)"

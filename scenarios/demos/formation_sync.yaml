@@ -50,3 +50,13 @@ metrics:
 - {name: energy, kind: energy, signal: torque}
 dispersions:
 - {path: plant.agents.0.q, distribution: rotation, std: 10.0}
+# How the lab names the laws, faults and gains (the names above stay the API paths).
+display:
+  laws:
+    consensus_pd:
+      label: "Consensus PD over the graph (demo)"
+      description: "each spacecraft steers to the reference and to its neighbours over the communication graph"
+      gains:
+        kp: {symbol: "k_p", unit: "N·m", equation: "demo value"}
+        kd: {symbol: "k_d", unit: "N·m·s/rad", equation: "demo value"}
+        kw: {symbol: "k_w", unit: "N·m·s/rad", equation: "demo value", description: "relative-rate gain"}

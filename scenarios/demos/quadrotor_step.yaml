@@ -18,3 +18,16 @@ metrics:
   - {name: overshoot, kind: overshoot, signal: euler_error}
 dispersions:
   - {path: plant.initial.euler_deg, distribution: normal, std: 5.0}
+# How the lab names the laws, faults and gains (the names above stay the API paths).
+display:
+  laws:
+    quadrotor_pd:
+      label: "Euler-angle PD (demo)"
+      description: "u = J(-kp (Θ - Θ_r) - kd ω)"
+      gains:
+        kp: {symbol: "k_p", unit: "1/s²", equation: "demo value"}
+        kd: {symbol: "k_d", unit: "1/s", equation: "demo value"}
+  faults:
+    rotor1_weak:
+      label: "Rotor 1 at 70 %"
+      description: "loss of effectiveness of rotor 1 from t = 1 s (off by default)"

@@ -30,3 +30,22 @@ metrics:
   - {name: final_error, kind: steady_state_error, signal: attitude_error_angle, window: 5.0}
 dispersions:
   - {path: plant.initial.q, distribution: rotation, std: 10.0}
+# How the lab names the laws, faults and gains (the names above stay the API paths).
+display:
+  laws:
+    quaternion_pd:
+      label: "Quaternion PD (demo)"
+      description: "u = -kp q_e,v - kd (ω - ω_r) through three reaction wheels"
+      gains:
+        kp: {symbol: "k_p", unit: "N·m", equation: "demo value"}
+        kd: {symbol: "k_d", unit: "N·m·s/rad", equation: "demo value"}
+    mrp_feedback:
+      label: "Basilisk mrpFeedback"
+      description: "Basilisk's MRP feedback law without its integral term, u = -K σ - P ω"
+      gains:
+        K: {symbol: "K", unit: "N·m", equation: "Basilisk mrpFeedback"}
+        P: {symbol: "P", unit: "N·m·s/rad", equation: "Basilisk mrpFeedback"}
+  faults:
+    wheel_x_weak:
+      label: "Wheel x at 50 %"
+      description: "loss of effectiveness of the x-axis wheel (off by default)"

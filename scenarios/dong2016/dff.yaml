@@ -133,3 +133,66 @@ claims:
   - {id: R7-path-adt, quote: "compared with ADF and ADT, DFF avoids oscillation and has shorter trajectories",
      figure: "Fig. 6", metric: adt_standin.path_length / dff.path_length, bound: 1.1, relation: greater_than, kind: modified,
      reason: "length of the relative-position path (Fig. 6), our ADT stand-in over DFF, above 1.1 (our 10 % margin). Measured 2.00"}
+# How the lab names the laws, faults and gains (the names above stay the API paths).
+display:
+  laws:
+    dual_quaternion_fault_tolerant:
+      label: "Proposed: DFF dual-quaternion fault-tolerant law (28)-(32)"
+      description: "Dong, Hu & Ma's terminal sliding mode in dual numbers, ŝ = ê_ω + ĉ⊙sig^α(2 ln ê_q) (28), with a robust, a linear and an adaptive part (29)-(30) on the nominal model (31)"
+      gains:
+        alpha: {symbol: "α", unit: "1", equation: "(28), Table 2 (2/3)", description: "power of sig^α"}
+        c: {symbol: "c", unit: "1/s", equation: "(28), Table 2", description: "real part of ĉ (attitude)"}
+        c_dual: {symbol: "c′", unit: "1/s", equation: "(28), Table 2", description: "dual part of ĉ (position)"}
+        beta: {symbol: "β", unit: "N", equation: "(29), Table 2", description: "robust gain, real part (force)"}
+        beta_dual: {symbol: "β′", unit: "N·m", equation: "(29), Table 2", description: "robust gain, dual part (torque)"}
+        kappa: {symbol: "κ", unit: "N·s/m", equation: "(29), Table 2", description: "linear gain, real part"}
+        kappa_dual: {symbol: "κ′", unit: "N·m·s", equation: "(29), Table 2", description: "linear gain, dual part"}
+        k1: {symbol: "k₁", unit: "1", equation: "(30), Table 2", description: "adaptation rate of ρ̂"}
+        sigma: {symbol: "σ", unit: "1/s", equation: "(30), Table 2", description: "leakage, real part"}
+        sigma_dual: {symbol: "σ′", unit: "1/s", equation: "(30), Table 2", description: "leakage, dual part"}
+        boundary_layer: {symbol: "Φ", unit: "1", equation: "ours (sat(s/Φ) in the place of sgn)"}
+        singularity_delta: {symbol: "δ", unit: "1", equation: "ours", description: "(|e| + δ)^(α-1) near e = 0"}
+        nominal_mass: {symbol: "m_f0", unit: "kg", equation: "(31), Sec. 5"}
+        nominal_inertia: {symbol: "J_f0", unit: "kg·m²", equation: "(31), Sec. 5"}
+    adf_standin:
+      label: "ADF baseline [15]: stand-in (ours)"
+      description: "the paper's ADF comparison (Wang et al. 2012) rebuilt from DFF's manifold and nominal part with fixed gains and no adaptation; not Wang's law"
+      gains:
+        alpha: {symbol: "α", unit: "1", equation: "paper: 2/3"}
+        c: {symbol: "c", unit: "1/s", equation: "paper: 0.1", description: "real part of ĉ"}
+        c_dual: {symbol: "c′", unit: "1/s", equation: "paper: 0.1", description: "dual part of ĉ"}
+        k: {symbol: "k", unit: "N·m", equation: "paper: 2", description: "torque gain"}
+        k_dual: {symbol: "k′", unit: "N", equation: "paper: 5", description: "force gain"}
+        boundary_layer: {symbol: "Φ", unit: "1", equation: "ours"}
+        singularity_delta: {symbol: "δ", unit: "1", equation: "ours"}
+        nominal_mass: {symbol: "m_f0", unit: "kg", equation: "Sec. 5"}
+        nominal_inertia: {symbol: "J_f0", unit: "kg·m²", equation: "Sec. 5"}
+    adt_standin:
+      label: "ADT baseline [16]: stand-in (ours)"
+      description: "the paper's ADT comparison (Filipe & Tsiotras 2015) rebuilt with adaptive mass-inertia and disturbance estimates; not the published law"
+      gains:
+        K_r: {symbol: "K_r", unit: "1/s", equation: "paper: 0.05", description: "position slope of s_p"}
+        K_q: {symbol: "K_q", unit: "1/s", equation: "paper: 0.25", description: "attitude slope of s_a"}
+        K_v: {symbol: "K_v", unit: "N·s/m", equation: "paper: 15"}
+        K_omega: {symbol: "K_ω", unit: "N·m·s", equation: "paper: 15"}
+        K_i: {symbol: "K_i", unit: "1", equation: "paper's values", description: "adaptation gains of (J11, J22, J33, J12, J13, J23, m)"}
+        K_f: {symbol: "K_f", unit: "1", equation: "paper: 0.8", description: "force-disturbance adaptation"}
+        K_tau: {symbol: "K_τ", unit: "1", equation: "paper: 0.8", description: "torque-disturbance adaptation"}
+        disturbance_bound: {symbol: "d̄", unit: "N, N·m", equation: "ours", description: "projection bound of d̂"}
+        nominal_mass: {symbol: "m̂(0)", unit: "kg", equation: "Sec. 5"}
+        nominal_inertia: {symbol: "Ĵ(0)", unit: "kg·m²", equation: "Sec. 5"}
+    pose_pd:
+      label: "Dual-quaternion PD baseline (ours)"
+      description: "a PD on relative position and attitude, not one of the paper's laws"
+      gains:
+        kp_position: {symbol: "k_p", unit: "N/m", equation: "ours"}
+        kd_position: {symbol: "k_v", unit: "N·s/m", equation: "ours"}
+        kp_attitude: {symbol: "k_q", unit: "N·m/rad", equation: "ours"}
+        kd_attitude: {symbol: "k_ω", unit: "N·m·s/rad", equation: "ours"}
+  faults:
+    force_loss:
+      label: "Thruster force loss E = diag(0.6, 0.8, 0.75)"
+      description: "constant loss of effectiveness of the three force channels (Sec. 5)"
+    torque_loss:
+      label: "Torque loss E′ = diag(0.85, 0.5, 0.6)"
+      description: "constant loss of effectiveness of the three torque channels (Sec. 5)"

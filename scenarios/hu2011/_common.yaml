@@ -37,9 +37,12 @@ controller_options:
   pid: {kind: quaternion_pid, kp: 180.0, ki: 12.0, kd: 300.0}
 variants:
   aismc: {}
-  asmc: {controller: {kind: adaptive_integral_sliding_mode, KI: 0.0}}
+  asmc:
+    controller: {kind: adaptive_integral_sliding_mode, KI: 0.0}
+    display.controllers.main: {label: "ASMC baseline (K_I = 0)", description: "the adaptive sliding mode on the conventional surface S = q̇ + K_P q"}
   pid:
     controller: {kind: quaternion_pid, kp: 180.0, ki: 12.0, kd: 300.0}           # form and gains ours
+    display.controllers.main: {label: "PID baseline (ours)", description: "v = -(kp q_v + ki ∫q_v + kd ω): form and gains ours"}
     record: [q, omega, attitude_error_vector, actuator_output, command, torque]
     metrics:                                                   # the PID has no adaptive estimates
       - {name: steady_error, kind: steady_state_max, signal: attitude_error_vector, window: 20.0}
@@ -70,3 +73,40 @@ figures:
   - {id: "attitude error", title: "Attitude error ‖q_v‖", signal: attitude_error_vector, norm: true, log: true, ylabel: "‖q_v‖"}
   - {id: "thruster forces", title: "Thruster forces (thruster 1 is the faulty one)", signal: actuator_output, t_max: 60.0, ylabel: "F (N)"}
   - {id: "adaptive gains", title: "Adaptive estimates α̂1, α̂2 (AISMC, ASMC)", signal: controller_alpha_hat, variants: [aismc, asmc], ylabel: "α̂"}
+# How the lab names the laws, faults and gains (the names above stay the API paths).
+display:
+  laws:
+    adaptive_integral_sliding_mode:
+      label: "Proposed: adaptive integral sliding mode (11), (16)-(17)"
+      description: "Hu et al.'s AISMC: integral sliding surface (11), control law (16) and adaptive law (17) (both reconstructed: missing from the text)"
+      gains:
+        KP: {symbol: "K_P", unit: "1/s", equation: "(11), (13); value ours (Table 1 missing)", description: "surface gain"}
+        KI: {symbol: "K_I", unit: "1/s²", equation: "(11), (13); value ours; 0 gives the ASMC", description: "integral gain"}
+        K: {symbol: "K", unit: "N·s", equation: "(16) (reconstructed); value ours", description: "feedback gain on S"}
+        lam: {symbol: "λ", unit: "1/s", equation: "(15); value ours", description: "λ of the regressor Y1"}
+        gamma: {symbol: "γᵢ", unit: "1", equation: "(17) (reconstructed); values ours", description: "adaptation rates"}
+        eta: {symbol: "ηᵢ", unit: "1", equation: "(17) (reconstructed); values ours"}
+        beta0: {symbol: "βᵢ(0)", unit: "1", equation: "(17) (reconstructed); values ours"}
+        alpha0: {symbol: "α̂ᵢ(0)", unit: "1", equation: "(17); values ours", description: "initial adaptive estimates"}
+        eps: {symbol: "ε", unit: "1/s", equation: "(26); value ours", description: "boundary layer of sat(S/ε)"}
+    quaternion_pid:
+      label: "PID baseline (ours)"
+      description: "v = -(kp q_v + ki ∫q_v + kd ω) through the thrusters: the paper compares with a PID it does not write down; form and gains are ours"
+      gains:
+        kp: {symbol: "k_p", unit: "N·m", equation: "ours"}
+        ki: {symbol: "k_i", unit: "N·m/s", equation: "ours"}
+        kd: {symbol: "k_d", unit: "N·m·s/rad", equation: "ours"}
+  controllers:
+    main:
+      label: "Proposed: AISMC (11), (16)-(17)"
+      description: "adaptive integral sliding mode with K_I > 0 (the integral term removes the constant part of the disturbance)"
+    asmc:
+      label: "ASMC baseline (K_I = 0)"
+      description: "the same adaptive sliding mode on the conventional surface S = q̇ + K_P q (Sec. 3.1: K_I = 0)"
+  faults:
+    thruster1_stuck:
+      label: "Thruster 1 stuck"
+      description: "thruster 1 stuck at a constant force from t = 5 s (the paper's stuck values ±0.5 / ±1.0; which thruster is ours)"
+    thruster1_outage:
+      label: "Thruster 1 out"
+      description: "thruster 1 delivers nothing from t = 5 s (outage: stuck at zero)"

@@ -14,6 +14,7 @@ variants:                                      # the same fault case with thrust
     faults: [{name: thruster1_outage, kind: outage, channels: [0], onset: 5.0}]
   asmc_outage:
     controller: {kind: adaptive_integral_sliding_mode, KI: 0.0}
+    display.controllers.main: {label: "ASMC baseline (K_I = 0)", description: "the adaptive sliding mode on the conventional surface S = q̇ + K_P q"}
     faults: [{name: thruster1_outage, kind: outage, channels: [0], onset: 5.0}]
 claims:
   - id: zero-error

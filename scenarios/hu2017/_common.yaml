@@ -40,3 +40,46 @@ metrics:
   - {name: energy_10s, kind: energy, signal: torque, until: 10.0}
   - {name: effort, kind: effort, signal: torque}
   - {name: euler_path, kind: euler_path_length, signal: q}
+# How the lab names the laws, observers and gains (the names above stay the API paths).
+display:
+  laws:
+    finite_time_output_feedback:
+      label: "Proposed: finite-time output-feedback law (65)"
+      description: "Hu & Niu's adding-a-power-integrator law u = J[-k2 sig^(2κ-1)(η) - h] on the observer's ω̂, with k1 = 1.0 (the printed 10 does not converge under |τ| <= 1 N·m)"
+      gains:
+        k1: {symbol: "k₁", unit: "1/s", equation: "(52), (65); Table 2 prints 10", description: "virtual-control gain"}
+        k2: {symbol: "k₂", unit: "1/s", equation: "(65), Table 2", description: "feedback gain on η"}
+        kappa: {symbol: "κ", unit: "1", equation: "(52), Table 2 (13/15)", description: "power κ1/κ2 in (1/2, 1)"}
+    quaternion_pd:
+      label: "PD-like baseline (ours)"
+      description: "u = -kp q_v - kd ω̂ on the observer's rates: the paper names a PD-like law but gives neither its equation nor its gains"
+      gains:
+        kp: {symbol: "k_p", unit: "N·m", equation: "ours", description: "attitude gain"}
+        kd: {symbol: "k_d", unit: "N·m·s/rad", equation: "ours", description: "rate gain"}
+    ref23_standin:
+      label: "Ref. [23] controller: stand-in (ours)"
+      description: "a homogeneous finite-time MRP PD in the place of Zou's Ref. [23] law, whose equations the paper does not give; only the gains are Table 2's"
+      gains:
+        k3: {symbol: "k₃", unit: "1/s²", equation: "Table 2 (Ref. [23])", description: "attitude term of the stand-in"}
+        k4: {symbol: "k₄", unit: "1/s", equation: "Table 2 (Ref. [23])", description: "rate term of the stand-in"}
+        p1: {symbol: "p₁", unit: "1", equation: "Table 2 (Ref. [23])", description: "power of the attitude term"}
+  observers:
+    finite_time_velocity:
+      label: "Proposed: finite-time velocity observer (19)-(20)"
+      description: "Hu & Niu's high-gain-type observer of ω from the measured attitude (reconstructed from the garbled text, verified against (23))"
+      gains:
+        gamma1: {symbol: "γ₁", unit: "1", equation: "(19)-(20), Table 2"}
+        gamma2: {symbol: "γ₂", unit: "1", equation: "(19)-(20), Table 2"}
+        gamma3: {symbol: "γ₃", unit: "1", equation: "(19)-(20), Table 2"}
+        theta: {symbol: "θ", unit: "1/s", equation: "(19)-(20), Table 2", description: "observer bandwidth"}
+        alpha: {symbol: "α", unit: "1", equation: "(19)-(20), Table 2", description: "power in (1/2, 1)"}
+        omega_hat0: {symbol: "ω̂(0)", unit: "rad/s", equation: "Table 2"}
+    ref23_standin_observer:
+      label: "Ref. [23] observer: stand-in (ours)"
+      description: "our guess at the structure of Zou's Ref. [23] observer, which the paper does not give; not Zou's law"
+      gains:
+        theta: {symbol: "θ", unit: "1/s", equation: "Table 2 (Ref. [23])"}
+        k1: {symbol: "k₁", unit: "1", equation: "Table 2 (Ref. [23])"}
+        k2: {symbol: "k₂", unit: "1", equation: "Table 2 (Ref. [23])"}
+        sigma: {symbol: "σ", unit: "1", equation: "Table 2 (Ref. [23])"}
+        omega_hat0: {symbol: "ω̂(0)", unit: "rad/s", equation: "ours"}

@@ -40,8 +40,10 @@ controller_options:
   consensus_pd: {kind: consensus_pd, kp: 2.0, kd: 8.0, kw: 4.0}
 variants:
   set1_rate:
+    display.controllers.main: {label: "Proposed: bounded synchronization with rate feedback (37)/(38)", description: "measured rates and exchanged neighbour rates, through Sat (44)"}
     controller: {kind: distributed_sync, alpha: 20.0, lam: 30.0, beta: 0.6, slope: 5.0, rate_feedback: true}
   set1_velocity_free:
+    display.controllers.main: {label: "Proposed: velocity-free bounded synchronization (40)/(41)", description: "no rate measurement or exchange: one filter per spacecraft and per neighbour pair"}
     controller:
       kind: distributed_sync
       alpha: 20.0
@@ -52,8 +54,10 @@ variants:
       gamma: 20.0
       z0: [10.0, 10.0, 10.0]
   set2_rate:
+    display.controllers.main: {label: "Proposed: bounded synchronization with rate feedback (37)/(38)", description: "measured rates and exchanged neighbour rates, through Sat (44)"}
     controller: {kind: distributed_sync, alpha: 2.0, lam: 3.0, beta: 0.6, slope: 5.0, rate_feedback: true}
   set2_velocity_free:
+    display.controllers.main: {label: "Proposed: velocity-free bounded synchronization (40)/(41)", description: "no rate measurement or exchange: one filter per spacecraft and per neighbour pair"}
     controller:
       kind: distributed_sync
       alpha: 2.0
@@ -144,3 +148,25 @@ claims:
     over all members below 0.1 in the last 10 s of 400 s (Set #2 with rate feedback is the slowest)'}
 - {id: set2_velocity_free-sync, quote: the attitude ... synchronization ... achieved, metric: set2_velocity_free.final_sync_error,
   paper: 0.01, relation: less_than, kind: reproduces}
+# How the lab names the laws and gains (the names above stay the API paths).
+display:
+  laws:
+    distributed_sync:
+      label: "Proposed: distributed bounded synchronization (37)/(38), (40)/(41)"
+      description: "Mehrabian & Khorasani's leader-follower law through the saturation Sat (44): with rate feedback and rate exchange (37)/(38), or velocity-free with filters (40)/(41)"
+      gains:
+        alpha: {symbol: "α", unit: "N·m", equation: "(37)/(40), Table I (20 or 2)", description: "Δ_j = α I, the station-keeping bound"}
+        lam: {symbol: "λ", unit: "N·m", equation: "(37)/(40), Table I (30 or 3)", description: "edge weight (formation-keeping bound)"}
+        beta: {symbol: "β", unit: "N·m·s/rad", equation: "(38)/(41), Table I (0.6)", description: "damping β_jn"}
+        slope: {symbol: "α_Sat", unit: "1", equation: "(44): 5", description: "slope of the saturation Sat"}
+        gamma: {symbol: "γ", unit: "1/s", equation: "(40)-(41)", description: "filter gain (velocity-free form)"}
+        z0: {symbol: "z(0)", unit: "1", equation: "(40)-(41)", description: "initial filter state"}
+    consensus_pd:
+      label: "Consensus PD baseline (ours)"
+      description: "a consensus PD over the communication graph, not one of the paper's laws"
+      gains:
+        kp: {symbol: "k_p", unit: "N·m", equation: "ours"}
+        kd: {symbol: "k_d", unit: "N·m·s/rad", equation: "ours"}
+        kw: {symbol: "k_w", unit: "N·m·s/rad", equation: "ours", description: "relative-rate gain"}
+  controllers:
+    main: {label: "Proposed: bounded synchronization with rate feedback (37)/(38)", description: "measured rates and exchanged neighbour rates, through Sat (44)"}

@@ -70,3 +70,19 @@ metrics:
 - {name: P3, kind: energy, signal: sync_attitude_error}
 - {name: P4, kind: energy, signal: sync_rate_error}
 - {name: P5, kind: energy, signal: torque}
+# How the lab names the laws and gains (the names above stay the API paths).
+display:
+  laws:
+    distributed_sync:
+      label: "Proposed: distributed bounded synchronization (37)/(38), (40)/(41)"
+      description: "Mehrabian & Khorasani's leader-follower law through the saturation Sat (44): with rate feedback and rate exchange (37)/(38), or velocity-free with filters (40)/(41)"
+      gains:
+        alpha: {symbol: "α", unit: "N·m", equation: "(37)/(40), Table I (20 or 2)", description: "Δ_j = α I, the station-keeping bound"}
+        lam: {symbol: "λ", unit: "N·m", equation: "(37)/(40), Table I (30 or 3)", description: "edge weight (formation-keeping bound)"}
+        beta: {symbol: "β", unit: "N·m·s/rad", equation: "(38)/(41), Table I (0.6)", description: "damping β_jn"}
+        slope: {symbol: "α_Sat", unit: "1", equation: "(44): 5", description: "slope of the saturation Sat"}
+        gamma: {symbol: "γ", unit: "1/s", equation: "(40)-(41)", description: "filter gain (velocity-free form)"}
+        z0: {symbol: "z(0)", unit: "1", equation: "(40)-(41)", description: "initial filter state"}
+  controllers:
+    main: {label: "Proposed: velocity-free bounded synchronization (40)/(41)", description: "no rate measurement or exchange: one filter per spacecraft and per neighbour pair"}
+    with_rate_feedback: {label: "Proposed: bounded synchronization with rate feedback (37)/(38)", description: "measured rates and exchanged neighbour rates, through Sat (44)"}

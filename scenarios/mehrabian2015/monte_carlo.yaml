@@ -39,8 +39,10 @@ controller_options:
   consensus_pd: {kind: consensus_pd, kp: 2.0, kd: 8.0, kw: 4.0}
 variants:
   set1_rate:
+    display.controllers.main: {label: "Proposed: bounded synchronization with rate feedback (37)/(38)", description: "measured rates and exchanged neighbour rates, through Sat (44)"}
     controller: {kind: distributed_sync, alpha: 20.0, lam: 30.0, beta: 0.6, slope: 5.0, rate_feedback: true}
   set1_velocity_free:
+    display.controllers.main: {label: "Proposed: velocity-free bounded synchronization (40)/(41)", description: "no rate measurement or exchange: one filter per spacecraft and per neighbour pair"}
     controller:
       kind: distributed_sync
       alpha: 20.0
@@ -51,8 +53,10 @@ variants:
       gamma: 20.0
       z0: [10.0, 10.0, 10.0]
   set2_rate:
+    display.controllers.main: {label: "Proposed: bounded synchronization with rate feedback (37)/(38)", description: "measured rates and exchanged neighbour rates, through Sat (44)"}
     controller: {kind: distributed_sync, alpha: 2.0, lam: 3.0, beta: 0.6, slope: 5.0, rate_feedback: true}
   set2_velocity_free:
+    display.controllers.main: {label: "Proposed: velocity-free bounded synchronization (40)/(41)", description: "no rate measurement or exchange: one filter per spacecraft and per neighbour pair"}
     controller:
       kind: distributed_sync
       alpha: 2.0
@@ -63,6 +67,7 @@ variants:
       gamma: 20.0
       z0: [10.0, 10.0, 10.0]
   baseline_standin:
+    display.controllers.main: {label: "Abdessameud & Tayebi [13] velocity-free law: stand-in (ours)", description: "our reconstruction (B1), not the published law"}
     controller: {kind: abdessameud_tayebi_standin, kp: 2.0, k: 2.0, kd: 2.0, Gamma: 2.0}
 integrator: {method: rk4, step: 0.05, duration: 1000.0, record_every: 2}
 record: [q, omega, torque, attitude_error_vector, sync_attitude_error, sync_rate_error]
@@ -235,3 +240,33 @@ dispersions:
 - {path: plant.agents.1.omega, distribution: uniform, low: -0.5, high: 0.5}
 - {path: plant.agents.2.omega, distribution: uniform, low: -0.5, high: 0.5}
 - {path: plant.agents.3.omega, distribution: uniform, low: -0.5, high: 0.5}
+# How the lab names the laws and gains (the names above stay the API paths).
+display:
+  laws:
+    distributed_sync:
+      label: "Proposed: distributed bounded synchronization (37)/(38), (40)/(41)"
+      description: "Mehrabian & Khorasani's leader-follower law through the saturation Sat (44): with rate feedback and rate exchange (37)/(38), or velocity-free with filters (40)/(41)"
+      gains:
+        alpha: {symbol: "α", unit: "N·m", equation: "(37)/(40), Table I (20 or 2)", description: "Δ_j = α I, the station-keeping bound"}
+        lam: {symbol: "λ", unit: "N·m", equation: "(37)/(40), Table I (30 or 3)", description: "edge weight (formation-keeping bound)"}
+        beta: {symbol: "β", unit: "N·m·s/rad", equation: "(38)/(41), Table I (0.6)", description: "damping β_jn"}
+        slope: {symbol: "α_Sat", unit: "1", equation: "(44): 5", description: "slope of the saturation Sat"}
+        gamma: {symbol: "γ", unit: "1/s", equation: "(40)-(41)", description: "filter gain (velocity-free form)"}
+        z0: {symbol: "z(0)", unit: "1", equation: "(40)-(41)", description: "initial filter state"}
+    consensus_pd:
+      label: "Consensus PD baseline (ours)"
+      description: "a consensus PD over the communication graph, not one of the paper's laws"
+      gains:
+        kp: {symbol: "k_p", unit: "N·m", equation: "ours"}
+        kd: {symbol: "k_d", unit: "N·m·s/rad", equation: "ours"}
+        kw: {symbol: "k_w", unit: "N·m·s/rad", equation: "ours", description: "relative-rate gain"}
+    abdessameud_tayebi_standin:
+      label: "Abdessameud & Tayebi [13] velocity-free law: stand-in (ours)"
+      description: "our reconstruction (B1) of the baseline of Table V, whose equations the paper does not give; not the published law"
+      gains:
+        kp: {symbol: "k_p", unit: "N·m", equation: "ours (reconstruction B1)"}
+        k: {symbol: "k_jn", unit: "N·m", equation: "ours (reconstruction B1)", description: "edge gain"}
+        kd: {symbol: "k_d", unit: "N·m", equation: "ours (reconstruction B1)"}
+        Gamma: {symbol: "Γ", unit: "1/s", equation: "ours (reconstruction B1)"}
+  controllers:
+    main: {label: "Proposed: bounded synchronization with rate feedback (37)/(38)", description: "measured rates and exchanged neighbour rates, through Sat (44)"}

@@ -24,6 +24,7 @@ controller_options:
 variants:
   rate_feedback: {}
   velocity_free:
+    display.controllers.main: {label: "Proposed: velocity-free bounded law (34)", description: "the filter ż = γ(δq̄ - z) in the place of the rates"}
     controller:
       kind: bounded_attitude
       rate_feedback: false
@@ -31,6 +32,7 @@ variants:
       z0: [10.0, 10.0, 10.0]
   tayebi_standin:
     controller: {kind: tayebi_standin, kp: 0.5, kd: 0.5, Gamma: 2.0}
+    display.controllers.main: {label: "Tayebi 2008 [20] velocity-free law: stand-in (ours)", description: "our reconstruction, not the published law"}
 integrator: {method: rk4, step: 0.01, duration: 100.0, record_every: 10}
 record: [q, omega, torque, attitude_error_vector]
 metrics:
@@ -57,3 +59,25 @@ claims:
     when compared to the controller proposed in [13], [20]', figure: Fig. 2, metric: tayebi_standin.settle_1e2 - velocity_free.settle_1e2,
   relation: greater_than, kind: modified, reason: 'holds against our stand-in of the baseline [13], [20] only (its equations
     are not in the paper): the comparison says nothing about Tayebi''s law'}
+# How the lab names the laws and gains (the names above stay the API paths).
+display:
+  laws:
+    bounded_attitude:
+      label: "Proposed: bounded attitude law (29) / (34)"
+      description: "Mehrabian & Khorasani's single-spacecraft law through the saturation Sat (44): with rate feedback (29), or velocity-free with the filter z (34)"
+      gains:
+        alpha: {symbol: "α", unit: "N·m", equation: "(29)/(34)", description: "Δ = α I"}
+        beta: {symbol: "β", unit: "N·m·s/rad", equation: "(29)/(34)"}
+        slope: {symbol: "α_Sat", unit: "1", equation: "(44): 5", description: "slope of the saturation Sat"}
+        gamma: {symbol: "γ", unit: "1/s", equation: "(34)", description: "filter gain"}
+        z0: {symbol: "z(0)", unit: "1", equation: "(34)", description: "initial filter state"}
+    tayebi_standin:
+      label: "Tayebi 2008 [20] velocity-free law: stand-in (ours)"
+      description: "our reconstruction of the single-spacecraft baseline, whose equations the paper does not give; not the published law"
+      gains:
+        kp: {symbol: "k_p", unit: "N·m", equation: "ours (reconstruction)"}
+        kd: {symbol: "k_d", unit: "N·m", equation: "ours (reconstruction)"}
+        Gamma: {symbol: "Γ", unit: "1/s", equation: "the paper's 'β = 2'"}
+  controllers:
+    main: {label: "Proposed: bounded law with rate feedback (29)", description: "measured rates through Sat (44)"}
+    velocity_free: {label: "Proposed: velocity-free bounded law (34)", description: "the filter ż = γ(δq̄ - z) in the place of the rates"}

@@ -25,3 +25,12 @@ metrics:
 dispersions:
   - {path: plant.initial.q, distribution: rotation, std: 20.0}
   - {path: plant.initial.omega, distribution: normal, std: 0.01}
+# How the lab names the law and its gains (the names above stay the API paths).
+display:
+  laws:
+    mrp_feedback:
+      label: "Basilisk mrpFeedback"
+      description: "Basilisk's MRP feedback law without its integral term, u = -K σ - P ω, for a cross-check with Basilisk"
+      gains:
+        K: {symbol: "K", unit: "N·m", equation: "Basilisk mrpFeedback"}
+        P: {symbol: "P", unit: "N·m·s/rad", equation: "Basilisk mrpFeedback"}

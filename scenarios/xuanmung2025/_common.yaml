@@ -50,3 +50,52 @@ metrics:
   - {name: final_error, kind: final, signal: euler_error, reduce: max_abs}
   - {name: steady_torque_rms, kind: rmse, signal: torque, window: 1.0}
   - {name: filter_settle, kind: settling_time, signal: filter_error, reduce: max_abs, threshold: 0.01}
+# How the lab names the laws, observer, faults and gains (the names above stay the API paths).
+display:
+  laws:
+    constrained_backstepping:
+      label: "Proposed: constrained finite-time backstepping with fast filter (16)-(25)"
+      description: "Xuan-Mung et al.'s backstepping on the transformed errors ε = x/(c² - x²) (16)-(19), virtual control (21), fast finite-time filter (23)-(24) and control law (25)"
+      gains:
+        c1_deg: {symbol: "c₁", unit: "deg", equation: "(2), Table 2 (π/5)", description: "attitude bound"}
+        c2_deg: {symbol: "c₂", unit: "deg/s", equation: "(2), Table 2 (π/4)", description: "Euler-rate bound"}
+        chi1: {symbol: "χ₁", unit: "1", equation: "(21), (25), Table 2", description: "power in (0, 1)"}
+        chi2: {symbol: "χ₂", unit: "1", equation: "(21), (25), Table 2", description: "power above 1"}
+        k11: {symbol: "k₁₁", unit: "1/s", equation: "(21), Table 2", description: "e1, sig^χ1 term"}
+        k12: {symbol: "k₁₂", unit: "1/s", equation: "(21), Table 2", description: "e1, sig^χ2 term"}
+        k21: {symbol: "k₂₁", unit: "1/s", equation: "(25), Table 2", description: "e2, sig^χ1 term"}
+        k22: {symbol: "k₂₂", unit: "1/s", equation: "(25), Table 2", description: "e2, sig^χ2 term"}
+        tau: {symbol: "τ", unit: "s", equation: "(23), Table 2", description: "filter constant"}
+        rate_cap: {symbol: "ν̄₁/c₂", unit: "1", equation: "ours (0 = the printed law)", description: "cap on the virtual rate"}
+    quadrotor_pd:
+      label: "Euler-angle PD baseline (ours)"
+      description: "u = J(-kp (Θ - Θ_r) - kd ω): the paper implements no baseline, this one is ours"
+      gains:
+        kp: {symbol: "k_p", unit: "1/s²", equation: "ours"}
+        kd: {symbol: "k_d", unit: "1/s", equation: "ours"}
+    quadrotor_backstepping:
+      label: "Classic backstepping baseline (ours)"
+      description: "unconstrained backstepping on the Euler angles: the paper implements no baseline, this one is ours"
+      gains:
+        k1: {symbol: "k₁", unit: "1/s", equation: "ours", description: "outer loop"}
+        k2: {symbol: "k₂", unit: "1/s", equation: "ours", description: "inner loop"}
+  observers:
+    finite_time_disturbance:
+      label: "Proposed: finite-time disturbance observer (6)-(12)"
+      description: "Xuan-Mung et al.'s unknown-input observer of the lumped disturbance, per axis"
+      gains:
+        alpha: {symbol: "α", unit: "1", equation: "(10), Table 2"}
+        lam: {symbol: "λᵢ", unit: "1", equation: "(10), Table 2 (mapping ours)", description: "sig^αi gain"}
+        lam_p: {symbol: "λᵢ′", unit: "1", equation: "(10), Table 2 (mapping ours)", description: "sig^αi′ gain"}
+        lam_pp: {symbol: "λᵢ″", unit: "1", equation: "(10), Table 2 (mapping ours)", description: "linear gain"}
+        gamma1: {symbol: "γ₁", unit: "1/s", equation: "(6)-(7), Table 2"}
+        gamma2: {symbol: "γ₂", unit: "1", equation: "(8), Table 2", description: "cancels out of (9)-(11)"}
+        derivative_time_constant: {symbol: "T_f", unit: "s", equation: "ours", description: "filtered derivative of η2"}
+        eta_hat0: {symbol: "η̂(0)", unit: "rad, rad/s", equation: "ours"}
+  faults:
+    rotor1_weak:
+      label: "Rotor 1 at 70 % (ours)"
+      description: "loss of effectiveness of rotor 1 from t = 0.5 s; off by default: the paper has no faults"
+    rotor2_stuck:
+      label: "Rotor 2 stuck (ours)"
+      description: "rotor 2 stuck at zero thrust from t = 0.5 s; off by default: the paper has no faults"

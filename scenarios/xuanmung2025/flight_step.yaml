@@ -15,14 +15,21 @@ reference:
   euler321_deg: [30, 25, 25]            # [yaw, pitch, roll] = x_d1 of Table 2
 integrator: {method: rk4, step: 2.5e-4, duration: 3.0, control_period: 0.0025, record_every: 10}
 controller: {rate_cap: 0.95, chi3_rule: floor_chi1}   # the modified scheme runs live; the panel switches back
+display:
+  controllers:
+    main: {label: "Proposed law, modified (ours): rate cap 0.95·c₂, χ₃ floored at χ₁", description: "the backstepping (16)-(25) with our virtual-rate cap and χ3 floor, which let it follow the step at 400 Hz"}
 variants:
-  modified: {}
+  modified:
+    display.controllers.main: {label: "Proposed law, modified (ours): rate cap 0.95·c₂, χ₃ floored at χ₁", description: "the backstepping (16)-(25) with our virtual-rate cap and χ3 floor, which let it follow the step at 400 Hz"}
   printed_chi3:
     controller: {rate_cap: 0.95, chi3_rule: printed}
+    display.controllers.main: {label: "Proposed law, rate cap only (ours)", description: "the backstepping (16)-(25) with our virtual-rate cap and the printed χ3 (24)"}
   printed:
     controller: {rate_cap: 0.0, chi3_rule: printed}
+    display.controllers.main: {label: "Proposed: constrained finite-time backstepping (16)-(25), as printed", description: "the printed law, which cannot follow this step (its filter overflows)"}
   pd_ours:                              # the baselines have no filter: no e_f signals or metrics
     controller: {kind: quadrotor_pd, kp: 36.0, kd: 12.0}
+    display.controllers.main: {label: "Euler-angle PD baseline (ours)", description: "u = J(-kp (Θ - Θ_r) - kd ω): the paper implements no baseline"}
     record: &baseline_record [euler, euler_rate, euler_error, omega, torque, rotor_thrust, disturbance_hat]
     metrics: &baseline_metrics
       - {name: max_attitude, kind: max_abs, signal: euler}
@@ -31,6 +38,7 @@ variants:
       - {name: crossing, kind: crossing, signal: euler_error}
   backstepping_ours:
     controller: {kind: quadrotor_backstepping, k1: 3.0, k2: 8.0}
+    display.controllers.main: {label: "Classic backstepping baseline (ours)", description: "unconstrained backstepping on the Euler angles: the paper implements no baseline"}
     record: *baseline_record
     metrics: *baseline_metrics
 figures:
