@@ -7,7 +7,7 @@ from fastapi import FastAPI
 
 from server.app import create_app
 from server.config import ServerConfig
-from web import jobs_pages, pages, routes, viser_proxy
+from web import gallery, jobs_pages, pages, routes, viser_proxy
 from web.session_manager import SessionManager
 
 
@@ -25,6 +25,7 @@ def create_lab_app(config: ServerConfig | None = None, max_sessions: int = 40,
 
     app = create_app(config, on_startup=[start], on_shutdown=[stop])
     app.include_router(viser_proxy.router)
+    app.include_router(gallery.router)
     app.include_router(routes.router)
     app.include_router(jobs_pages.router)
     app.include_router(pages.router)

@@ -1,7 +1,7 @@
-"""Pages and live-session endpoints: the gallery at ``/``, live and presenter views,
-share links ``/s/{id}``, reproduction reports, ``/api/live/...`` and the WebSocket API
-``/ws/live/{session}`` (JSON commands in, state frames out). The pages are the templates of
-``web/templates/`` (:mod:`web.pages`)."""
+"""Pages and live-session endpoints: live and presenter views, share links ``/s/{id}``,
+reproduction reports, ``/api/live/...`` and the WebSocket API ``/ws/live/{session}`` (JSON
+commands in, state frames out). The gallery at ``/`` is :mod:`web.gallery`; the pages are the
+templates of ``web/templates/`` (:mod:`web.pages`)."""
 
 from __future__ import annotations
 
@@ -21,7 +21,6 @@ from server.finite_json import NonFiniteNumber, loads_finite
 from server.job_request import RequestError, resolve_document, validate_doc, validate_events
 from server.origin import origin_allowed
 from server.sharing import canonical_json, renumber, share_id
-from sim_core.scenario import read_document
 from web.commands import CommandError, parse_command, split_events, validate_lab_events
 from web.pages import render
 from web.session_manager import LabFull
@@ -32,18 +31,6 @@ router = APIRouter()
 
 def _manager(request) -> Any:
     return request.app.state.live
-
-
-# ------------------------------------------------------------------------------ gallery
-
-@router.get("/", response_class=HTMLResponse, include_in_schema=False)
-def gallery() -> HTMLResponse:
-    groups: dict[str, list] = {}
-    for e in catalog.entries():
-        doc = read_document(e.path)
-        groups.setdefault(e.id.split("/")[0], []).append(
-            {"id": e.id, "description": e.description, "report": bool(doc.get("claims"))})
-    return render("gallery.html", groups=groups, default=catalog.DEFAULT_SCENARIO)
 
 
 # ------------------------------------------------------------------------------ sessions
