@@ -7,6 +7,8 @@ from __future__ import annotations
 
 from typing import Any, Callable
 
+from web.display import labels
+
 SPEEDS = ["0.1", "0.25", "0.5", "1", "2", "5", "10", "25", "50", "100"]
 OFF = "off"
 MEMBERS = [OFF, "10", "25", "50", "100"]
@@ -15,6 +17,7 @@ MEMBERS = [OFF, "10", "25", "50", "100"]
 class ControlPanel:
     def __init__(self, gui, sim, command: Callable[[dict], dict]):
         self.gui, self.sim, self.command = gui, sim, command
+        self.labels = labels(sim.scenario)
         self.handles: dict[str, Any] = {}
         self._syncing = False
         self._build()
@@ -30,25 +33,52 @@ class ControlPanel:
     def _set(self, path: str):
         return lambda v: self.command({"cmd": "set", "path": path, "value": v})
 
+    def _label(self, spec) -> tuple[str, str | None]:
+        """A switch's label and hover text: the scenario's display names (:mod:`web.display`)
+        where it has them (a gain's symbol and unit, its description and equation on hover),
+        else the component's own label; the path itself stays the API's."""
+        p, lab = spec.path, self.labels.get(spec.path)
+        if p.startswith(("controller.", "controller_options.")) and lab is not None:
+            owner = "" if p.startswith("controller.") else p.split(".")[1] + ": "
+            text = owner + (lab.symbol or p.split(".")[-1]) + (f" [{lab.unit}]" if lab.unit else "")
+            eq = f"eq. {lab.equation}" if lab.equation else None
+            return text, " · ".join(x for x in (lab.description, eq, p) if x)
+        if p == "observer" and lab is not None:
+            return f"Observer: {lab.label}", " · ".join(x for x in (lab.description, spec.label) if x)
+        if p.startswith("faults.") and p.endswith(".enabled"):
+            fl = self.labels.get(p[: -len(".enabled")])
+            if fl is not None:
+                return fl.label, " · ".join(x for x in (fl.description, spec.label) if x)
+        return spec.label, None
+
     def _widget(self, spec, value):
         """The widget for one switch (:class:`sim_core.switches.SwitchSpec`): a dropdown for a
         choice, a checkbox for a toggle or a graph link, a slider for a number (and for the
         first value of a ranged vector, e.g. a fault's); unranged vectors have no widget."""
         gui, p = self.gui, spec.path
+        text, hint = self._label(spec)
         if spec.kind == "choice":
-            return self._on(gui.add_dropdown(spec.label, spec.choices, initial_value=value), self._set(p))
+            return self._on(gui.add_dropdown(text, spec.choices, initial_value=value, hint=hint), self._set(p))
         if spec.kind == "bool":
-            return self._on(gui.add_checkbox(spec.label, bool(value)), self._set(p))
+            return self._on(gui.add_checkbox(text, bool(value), hint=hint), self._set(p))
         if spec.kind == "link":
-            return self._on(gui.add_checkbox(spec.label, bool(value)),
+            return self._on(gui.add_checkbox(text, bool(value), hint=hint),
                             lambda v: self.command({"cmd": "set", "path": p, "value": 1.0 if v else 0.0}))
-        if spec.low is None or spec.high is None:
+        if spec.low is None or spec.high is None or (isinstance(value, list) and not value):
             return None
         first = value[0] if isinstance(value, list) else value
-        if isinstance(value, list) and not value:
-            return None
-        return self._on(gui.add_slider(spec.label, spec.low, spec.high, (spec.high - spec.low) / 200.0, float(first)),
-                        self._set(p))
+        return self._on(gui.add_slider(text, spec.low, spec.high, (spec.high - spec.low) / 200.0, float(first),
+                                       hint=hint), self._set(p))
+
+    def _legend(self) -> str:
+        """What each controller choice is, by its name (the dropdown's values stay the API's)."""
+        rows = []
+        for name in self.sim.controllers:
+            prefix = "controller" if name == "main" else f"controller_options.{name}"
+            lab = self.labels.get(prefix)
+            if lab is not None:
+                rows.append(f"- **{name}**: {lab.label}" + (f" ({lab.description})" if lab.description else ""))
+        return "\n".join(rows)
 
     def _build(self) -> None:
         gui, sim = self.gui, self.sim
@@ -69,6 +99,8 @@ class ControlPanel:
                     h = self._widget(sw_.spec, sw_.get())
                     if h is not None:
                         self.handles[sw_.spec.path] = h
+                    if sw_.spec.path == "controller" and self._legend():
+                        self.legend = gui.add_markdown(self._legend())
         with gui.add_folder("Compare and Monte Carlo"):
             # a second run of the same scenario, seed, faults and events with another controller
             # (or the same law with other gains), drawn as a ghost; and a live Monte Carlo cloud

@@ -80,10 +80,22 @@ def test_live_scenario_renders(page, lab, scenario, kind):
     httpx.delete(f"{lab.url}/api/live/{sid}", params={"token": token})
 
 
+def display_labels(sid: str):
+    from attlab import api
+    from web.display import labels
+
+    return labels(api.scenario_document(sid).scenario)
+
+
 def test_panel_fault_controller_share_and_presenter(page, browser, lab):
     sid, token, frame = open_live(page, lab, "demos/spacecraft_slew")
-    fault = frame.get_by_label("wheel_x_weak (loss_of_effectiveness)")
+    names = display_labels("demos/spacecraft_slew")
+    fault = frame.get_by_label(names["faults.wheel_x_weak"].label, exact=True)  # the scenario's display name
     fault.wait_for(timeout=VIEW_TIMEOUT)
+    gain = names["controller.kp"]
+    assert gain.symbol and gain.unit  # a gain shows its symbol and unit
+    frame.get_by_text(f"{gain.symbol} [{gain.unit}]", exact=True).first.wait_for(timeout=VIEW_TIMEOUT)
+    frame.get_by_text(names["controller"].label).first.wait_for(timeout=VIEW_TIMEOUT)  # the controller legend
     s0 = state(lab, "" + sid)["signals"]
     assert s0["actuator_output"][0] == pytest.approx(s0["actuator_before_faults"][0])
 
@@ -157,7 +169,9 @@ def test_xuanmung2025_panel_switches_law_options_observer_and_rotor_fault(page, 
     from PIL import Image
 
     sid, token, frame = open_live(page, lab, "xuanmung2025/flight_step")
-    frame.get_by_label("rotor2_stuck (stuck)").wait_for(timeout=VIEW_TIMEOUT)
+    names = display_labels("xuanmung2025/flight_step")
+    rotor = frame.get_by_label(names["faults.rotor2_stuck"].label, exact=True)
+    rotor.wait_for(timeout=VIEW_TIMEOUT)
     wait_for(lambda: state(lab, sid)["t"] > 0.6, what="the run to pass the fault onset")
     png = frame.locator("canvas").first.screenshot()
     ARTIFACTS.mkdir(exist_ok=True)
@@ -171,10 +185,10 @@ def test_xuanmung2025_panel_switches_law_options_observer_and_rotor_fault(page, 
     frame.get_by_role("option", name="printed").click()
     wait_for(lambda: state(lab, sid)["switches"].get("controller.chi3_rule") == "printed", what="the χ3 switch")
 
-    frame.get_by_label("Observer (finite_time_disturbance)").uncheck()
+    frame.get_by_label(f"Observer: {names['observer'].label}", exact=True).uncheck()
     wait_for(lambda: state(lab, sid)["switches"].get("observer") is False, what="the observer switch")
 
-    frame.get_by_label("rotor2_stuck (stuck)").check()
+    rotor.check()
     wait_for(lambda: state(lab, sid)["switches"].get("faults.rotor2_stuck.enabled") is True, what="the fault switch")
     time.sleep(0.5)
     sig = state(lab, sid)["signals"]
