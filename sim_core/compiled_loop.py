@@ -15,14 +15,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from sim_core.loops import rigid_spacecraft, wheeled_spacecraft
+from sim_core.loops import quadrotor_attitude, rigid_spacecraft, wheeled_spacecraft
 
 if TYPE_CHECKING:
     from sim_core.simulation import Simulation
 
 #: the compiled loops of each plant kind, in the order they are tried
 LOOPS: dict[str, tuple[ModuleType, ...]] = {}
-for _m in (rigid_spacecraft, wheeled_spacecraft):
+for _m in (rigid_spacecraft, wheeled_spacecraft, quadrotor_attitude):
     LOOPS[_m.PLANT] = LOOPS.get(_m.PLANT, ()) + (_m,)
 
 

@@ -1,0 +1,476 @@
+"""The compiled closed loop of the quadrotor attitude plant (seed-001, Xuan-Mung et al. 2025):
+a segment of steps, for every member, in machine code.
+
+:mod:`sim_core.compiled_loop` hands this module the segments of a covered scenario;
+:func:`quadrotor_attitude_segment` runs them. Per member and step it does what the Python
+loop does, with the same kernels the components' batched functions call::
+
+    Θ̇ = W(Θ) ω,  d̂ or d̃ from the observer's states       (meas, with the estimate when it is on)
+    u     = law(Θ, ω, Θ̇, d̂; gains)         held over control_period (sampled mode) or per stage
+    c     = sat(A u),  u_p = D c,  τ = M u_p  the actuator chain (no faults or lag), the rotor mixer
+    ẋ     = [plant(τ, d), observer(meas, τ), the active law's filter state ν̂1]
+    x⁺    = RK4(x, h), divergence check (the member freezes, as in Python)
+
+and writes the state and the stage-1 command at every recording step; :func:`advance`
+rebuilds the stage-1 signals of those steps from them with the components' own batched
+functions (:func:`recorded_aux`).
+
+Covered: the quadrotor_attitude plant (rotors or torque input); the active law one of
+:data:`LAWS`; the finite-time disturbance observer (exact or filtered η̇2, switched on or
+off) or none; allocation, saturation and distribution; constant disturbance terms; RK4.
+Anything else (or a live switch that turns it on) runs the Python loop, and
+:func:`not_covered` says why: a sensor model, an enabled fault, an actuator lag, a
+time-varying disturbance term, another integrator.
+"""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
+from types import SimpleNamespace
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numba import njit
+
+from sim_core.controllers._euler_torque import EXACT, INVERT, PLAIN, WITH_ESTIMATE, euler_torque_into
+from sim_core.controllers.constrained_backstepping import constrained_backstepping_into
+from sim_core.controllers.fast_finite_time_filter import RULES
+from sim_core.controllers.quadrotor_backstepping import quadrotor_backstepping_into
+from sim_core.controllers.quadrotor_pd import quadrotor_pd_into
+from sim_core.disturbances.time_functions import Constant
+from sim_core.math.compiled import kernel
+from sim_core.math.functions import clip_scalar
+from sim_core.observers.finite_time_disturbance import filtered_estimate_scalar, filtered_rates_scalar, rho_scalar
+from sim_core.plants.quadrotor_attitude import (
+    euler_rate_matrix_of,
+    euler_trig_into,
+    gyroscopic_into,
+    mat3vec_into,
+    quadrotor_derivative_into,
+)
+from sim_core.result import MemberStatus
+
+if TYPE_CHECKING:
+    from sim_core.simulation import Simulation
+
+#: the plant kind this loop integrates (the dispatcher asks only this module about it)
+PLANT = "quadrotor_attitude"
+#: laws with a kernel, by the code the compiled loop dispatches on
+LAWS: dict[str, int] = {"constrained_backstepping": 0, "quadrotor_pd": 1, "quadrotor_backstepping": 2}
+CONSTRAINED, PD, BACKSTEPPING = 0, 1, 2
+#: the observer's state blocks, in the order the kernel takes their offsets
+OBSERVER_BLOCKS = {1: ("eta_e1", "eta_e2"), 2: ("xa", "xa_dot", "eta_hat1", "eta_hat2", "z")}
+NO_OBSERVER, EXACT_OBSERVER, FILTERED_OBSERVER = 0, 1, 2
+#: member-steps below which a segment runs in the calling thread only
+_SPLIT_WORK = 4096
+
+
+def not_covered(sim: "Simulation") -> str | None:
+    """Why ``sim`` in its current switch state cannot run compiled (None: it can)."""
+    law = sim.controllers[sim.active]
+    if sim.method != "rk4":
+        return f"integrator {sim.method}"
+    if law.kind not in LAWS:
+        return f"controller {law.kind}"
+    for c in sim.controllers.values():
+        if c.state_shapes() and c.kind != "constrained_backstepping":
+            return f"controller {c.kind} with states"
+    if sim.observer is not None and sim.observer.kind != "finite_time_disturbance":
+        return f"observer {sim.observer.kind}"
+    if sim.att_noise is not None or sim.gyro is not None:
+        return "a sensor model"
+    if any(sim.faults.enabled):
+        return "an enabled fault"
+    if sim.chain.T > 0:
+        return "an actuator lag"
+    if sim.disturbance.enabled:
+        for term in sim.disturbance.terms:
+            if not isinstance(term, Constant):
+                return f"disturbance term {term.kind}"
+    if sim.B > 1 and sim.k % sim.record_every == 0 and not records_several_members():
+        return ("a recording step of several members (Simulation.signals_now subtracts the Euler reference "
+                "without a recording axis)")
+    return None
+
+
+_RECORDS_SEVERAL: list[bool] = []
+
+
+def records_several_members() -> bool:
+    """Whether :meth:`Simulation.signals_now` takes the stage-1 signals of several members
+    over a recording axis for this plant (it must subtract the per-member Euler reference
+    with that axis in place). While it cannot, a run of several members steps its
+    recording steps in Python (correct, and 1 step in ``record_every``) and the steps
+    between them compiled; a single member records compiled either way."""
+    if not _RECORDS_SEVERAL:
+        from sim_core.simulation import Simulation
+
+        z = np.zeros((2, 2, 3))
+        probe = SimpleNamespace(att_noise=None, controllers={"law": object()}, active="law",
+                                plant=SimpleNamespace(kind="probe", control_signals=lambda u: {}),
+                                ref={"euler": np.array([[0.0, 0.0, 0.0], [1.0, 1.0, 1.0]])})
+        aux = {"truth": {"euler": z}, "meas": {}, "est": {}, "command": z, "delivered": z, "before_faults": z,
+               "u_plant": z, "disturbance": z, "controller_states": {}}
+        try:
+            with np.errstate(all="ignore"):
+                e = Simulation.signals_now(probe, aux)["euler_error"]  # type: ignore[arg-type]
+            ok = e.shape == (2, 2, 3) and bool(np.all(e[1] == -1.0)) and bool(np.all(e[0] == 0.0))
+        except (ValueError, KeyError, AttributeError, TypeError):
+            ok = False
+        _RECORDS_SEVERAL.append(ok)
+    return _RECORDS_SEVERAL[0]
+
+
+def advance(sim: "Simulation", n: int, record: bool) -> tuple[np.ndarray, dict] | None:
+    """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
+    indices and their stage-1 signals (:func:`recorded_aux`). A recording run of several
+    members stops before its next recording step while :func:`records_several_members`
+    is false (the run steps it in Python; see :func:`not_covered`)."""
+    B = sim.B
+    if record and B > 1 and not records_several_members():
+        n = min(n, -(-(sim.k + 1) // sim.record_every) * sim.record_every - sim.k)
+    law = sim.controllers[sim.active]
+    code = LAWS[law.kind]
+    if code == CONSTRAINED:
+        gains, rule = law.kernel_gains(), RULES[law.chi3_rule]
+        nu_at = sim.layout.slices[f"controller.{sim.active}.nu_hat"].start
+    else:
+        gains, rule, nu_at = np.stack([law.gains[g] for g in law.kernel_gains], axis=1), 0, -1
+    obs = sim.observer
+    if obs is None:
+        obs_kind, obs_at, obs_par = NO_OBSERVER, np.zeros(0, dtype=np.int64), np.zeros((B, 0))
+    else:
+        obs_kind = EXACT_OBSERVER if obs.exact else FILTERED_OBSERVER
+        obs_at = np.array([sim.layout.slices[f"observer.{k}"].start for k in OBSERVER_BLOCKS[obs_kind]], dtype=np.int64)
+        obs_par = np.concatenate([np.broadcast_to(v, (B, 1)) for v in obs.gains(np.zeros((B, 3)))], axis=1)
+    chain = sim.chain
+    n_ch = chain.channel_shape[-1]
+    A = chain.A if chain.A is not None else np.zeros((0, 0))
+    D = chain.D if chain.D is not None else np.zeros((0, 0))
+    lim = np.broadcast_to(chain.limit, (n_ch,)).astype(float) if chain.limit is not None else np.zeros(0)
+    M = sim.plant.M if sim.plant.M is not None else np.zeros((0, 0))
+    d = np.array(sim.disturbance(sim.t), dtype=float)  # constant terms only (not_covered)
+    if sim._held["u_cmd"] is None:
+        sim._held["u_cmd"] = np.zeros((B, 3))
+    inputs = (gains, sim.ref["euler"], sim.plant.Jd, d, obs_par)
+    shared = (sim.k, sim.ctrl_every or 0, code, rule, nu_at, M, A, lim, D, n_ch, obs_kind, int(sim.observer_on),
+              obs_at, sim.h, float(sim.limit), sim.record_every if record else 0)
+    run = _run(sim, n, inputs, shared)
+    if run["frozen"].all() and run["div_step"].max() + 1 < sim.k + n:
+        # the last running member diverged before the segment's end: the run loop stops
+        # stepping there (its remaining recordings repeat the frozen signals), so the segment
+        # ends there too; a rerun of that many steps is exact (nothing else changed)
+        n = int(run["div_step"].max()) + 1 - sim.k
+        run = _run(sim, n, inputs, shared)
+    sim.x = run["x"]
+    sim._held["u_cmd"] = run["u_held"]
+    div_step, div_col = run["div_step"], run["div_col"]
+    for b in np.flatnonzero(div_step >= 0):
+        t_div = float(div_step[b] * sim.h + sim.h)  # the Python loop's t + h
+        sim.status[b] = MemberStatus("diverged", sim.layout.block_of(int(div_col[b])), t_div)
+    sim.frozen = run["frozen"]
+    steps = np.arange(sim.k, sim.k + n)
+    sim.k += n
+    sim.t = sim.k * sim.h
+    if not record:
+        return None
+    return steps[steps % sim.record_every == 0], recorded_aux(sim, run["rec_x"], run["rec_u"], d)
+
+
+def _run(sim: "Simulation", n: int, inputs: tuple, shared: tuple) -> dict:
+    """``n`` steps of the segment from ``sim``'s current state into new arrays (``sim`` is
+    left as it was): the state, held command, frozen flags, divergences and recordings."""
+    B = sim.B
+    rec_every = shared[-1]
+    R = sum(1 for k in range(sim.k, sim.k + n) if k % rec_every == 0) if rec_every else 0
+    out = {"x": np.array(sim.x, order="C"),  # a new array, as a Python step makes: callers may hold views of the old
+           "u_held": np.array(sim._held["u_cmd"], dtype=float, order="C"), "frozen": sim.frozen.copy(),
+           "div_step": np.full(B, -1, dtype=np.int64), "div_col": np.zeros(B, dtype=np.int64),
+           "rec_x": np.empty((B, R, sim.x.shape[1])), "rec_u": np.empty((B, R, 3))}
+    per_member = (out["x"], *inputs, out["frozen"], out["u_held"], out["rec_x"], out["rec_u"], out["div_step"],
+                  out["div_col"])
+    _run_split(B, n, per_member, (n, *shared))
+    return out
+
+
+def recorded_aux(sim: "Simulation", X: np.ndarray, U: np.ndarray, d: np.ndarray) -> dict:
+    """The stage-1 signals of compiled recordings, as :meth:`Simulation._deriv` builds them:
+    states ``X`` (B, R, n_x) and commands ``U`` (B, R, 3) on a time axis after the member
+    axis, the (constant) disturbance ``d`` (B, 3); no sensor model, lag or active fault."""
+    plant_s, _, obs_s, ctrl_s = sim._split(X)
+    truth = sim.plant.truth(plant_s)
+    meas = dict(truth)
+    d_rec = np.broadcast_to(d[:, None, :], X.shape[:2] + d.shape[1:])
+    est = {}
+    if sim.observer is not None:
+        est = sim.observer.estimate(obs_s, meas)
+        if sim.observer_on:
+            meas.update(est)
+            if sim.observer.needs_true_disturbance:
+                meas["disturbance_true"] = d_rec
+    demand = sim.chain.channels(U)
+    return {"truth": truth, "meas": meas, "est": est, "command": U, "delivered": demand, "before_faults": demand,
+            "u_plant": sim.chain.to_plant(demand), "disturbance": d_rec, "controller_states": ctrl_s[sim.active]}
+
+
+def _run_split(B: int, n: int, per_member: tuple, shared: tuple) -> None:
+    """The segment over member ranges, one per core, in threads (the kernel releases the
+    GIL; members are independent, so the ranges' results are those of one call)."""
+    parts = min(_threads(), B) if B * n >= _SPLIT_WORK else 1
+    cuts = np.linspace(0, B, parts + 1).astype(int)
+    views = [[a[lo:hi] for a in per_member] for lo, hi in zip(cuts[:-1], cuts[1:])]
+    if parts == 1:
+        _segment(*views[0], *shared)
+        return
+    futures = [_pool().submit(_segment, *v, *shared) for v in views]
+    for f in futures:
+        f.result()
+
+
+_POOL: list[ThreadPoolExecutor] = []
+
+
+def _threads() -> int:
+    try:
+        return max(1, min(8, len(os.sched_getaffinity(0))))
+    except AttributeError:  # not Linux
+        return max(1, min(8, os.cpu_count() or 1))
+
+
+def _pool() -> ThreadPoolExecutor:
+    if not _POOL:
+        _POOL.append(ThreadPoolExecutor(max_workers=_threads(), thread_name_prefix="attlab-quadrotor"))
+    return _POOL[0]
+
+
+def _segment(x, gains, ref, Jd, d, obs_par, frozen, u_held, rec_x, rec_u, div_step, div_col,
+             n, k0, ctrl_every, law, rule, nu_at, M, A, lim, D, n_ch, obs_kind, obs_on, obs_at, h, limit,
+             rec_every) -> None:
+    """Call :func:`quadrotor_attitude_segment` with its one signature: C-contiguous float64
+    arrays (``x``, ``u_held`` and the recordings are written in place and made so by the
+    caller), boolean ``frozen``, int64 index arrays, Python floats, and the segment's
+    scratch arrays, allocated here (the kernel runs without numba's reference counting,
+    so it allocates nothing). One signature means the kernel cache holds every version the
+    lab calls, compiled once under its lock (:func:`warm`), and no process ever compiles it
+    outside that lock."""
+    f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    opts = np.array([n, k0, ctrl_every, law, rule, nu_at, n_ch, obs_kind, obs_on, rec_every], dtype=np.int64)
+    width = max(x.shape[1], n_ch, D.shape[0], 1)
+    quadrotor_attitude_segment(x, opts, f(gains), f(ref), f(Jd), f(M), f(A), f(lim), f(D), f(d),
+                               np.ascontiguousarray(obs_at, dtype=np.int64), f(obs_par), float(h), float(limit),
+                               frozen, u_held, rec_x, rec_u, div_step, div_col, np.zeros((2, 3, 3)),
+                               np.zeros((N_VEC3, 4)), np.zeros((N_ROWS, width)))
+
+
+def warm() -> None:
+    """Compile (or load) the segment kernel by calling it once on one member at rest."""
+    x = np.zeros((1, 9))
+    _segment(x, np.ones((1, 14)), np.zeros((1, 3)), np.ones((1, 3)), np.zeros((1, 3)), np.ones((1, 9)),
+             np.zeros(1, dtype=bool), np.zeros((1, 3)), np.empty((1, 1, 9)), np.empty((1, 1, 3)),
+             np.full(1, -1, dtype=np.int64), np.zeros(1, dtype=np.int64),
+             1, 0, 0, CONSTRAINED, 0, 6, np.zeros((0, 0)), np.zeros((0, 0)), np.zeros(0), np.zeros((0, 0)), 3,
+             NO_OBSERVER, 0, np.zeros(0, dtype=np.int64), 1e-3, 1e6, 1)
+
+
+#: rows of the 4-vector scratch: the law's terms (11, :data:`TERMS`), then Θ̇, g(ω), the
+#: estimate, two for the torque mapping, the body torque, the stage command (3 values
+#: each) and the sines and cosines of Θ (4)
+N_VEC3 = 19
+#: rows of the state-sized scratch: the 4 stage derivatives, the stage state, the new
+#: state, the channels and the plant input
+N_ROWS = 8
+
+#: the segment kernel is compiled without numba's reference counting (NRT): every array it
+#: touches comes from its caller, and the views it passes to the inlined kernels then cost
+#: nothing (with NRT, their atomic reference counts took most of a step's time)
+segment_kernel = njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
+
+
+@kernel
+def _command(law, rule, mode, theta, w, trig, x2, nu, g, ref, Jd, d, est, T, out, M3, rhs, wdot):
+    """One member's command into ``out`` (``est``: the observer's d̂ or d̃, read as
+    ``mode`` says; ``T`` receives the constrained law's terms, its last row the Euler
+    acceleration)."""
+    if law == PD:
+        quadrotor_pd_into(theta, w, ref, Jd, g[0], g[1], out)
+        return
+    accel = T[10]
+    if law == CONSTRAINED:
+        constrained_backstepping_into(theta, x2, ref, nu, g[0:3], g[3:6], g[6], g[7], g[8], g[9], g[10], g[11], g[12],
+                                      g[13], rule, T)
+    else:
+        quadrotor_backstepping_into(theta, x2, ref, g[0], g[1], accel)
+    euler_torque_into(mode, w, Jd, accel, trig, x2, est, est, d, out, M3, rhs, wdot)
+
+
+@kernel
+def _measure(xs, Jd, obs_kind, obs_at, par, trig, W, x2, gyro, est):
+    """The sines and cosines of Θ, W(Θ), Θ̇ and the observer's estimate (d̂ for the filtered
+    η̇2, d̃ for the exact one) of one member at state ``xs``."""
+    euler_trig_into(xs[0:3], trig)
+    euler_rate_matrix_of(trig, W)
+    mat3vec_into(W, xs[3:6], x2)
+    if obs_kind == FILTERED_OBSERVER:
+        gyroscopic_into(xs[3:6], Jd, gyro)
+        xa_dot, eta_hat2, z = obs_at[1], obs_at[3], obs_at[4]
+        for i in range(3):
+            est[i] = filtered_estimate_scalar(x2[i], xs[xa_dot + i], xs[z + i], xs[eta_hat2 + i], gyro[i], par[0],
+                                              par[1])
+    elif obs_kind == EXACT_OBSERVER:
+        for i in range(3):
+            est[i] = par[0] * xs[obs_at[1] + i]
+
+
+@kernel
+def _derivative(xs, u, law, rule, nu_at, mode, sampled, g, ref, Jd, d, M, A, lim, D, n_ch, obs_kind, obs_at, par,
+                mats, vecs, rows, dx):
+    """ẋ of one member at state ``xs`` into ``dx``; the command (computed here unless
+    ``sampled``, else ``u`` as given) into ``u``. Mirrors :meth:`Simulation._deriv`."""
+    W, M3 = mats[0], mats[1]
+    T = vecs[0:11]
+    x2, gyro, est, rhs, wdot, tau = vecs[11], vecs[12], vecs[13], vecs[14], vecs[15], vecs[16]
+    trig = vecs[18]
+    ch, up = rows[6], rows[7]
+    nu = xs[nu_at:nu_at + 3] if nu_at >= 0 else xs[0:3]
+    _measure(xs, Jd, obs_kind, obs_at, par, trig, W, x2, gyro, est)
+    if not sampled:
+        _command(law, rule, mode, xs[0:3], xs[3:6], trig, x2, nu, g, ref, Jd, d, est, T, u, M3, rhs, wdot)
+    elif law == CONSTRAINED:  # the filter state still evolves between samples
+        constrained_backstepping_into(xs[0:3], x2, ref, nu, g[0:3], g[3:6], g[6], g[7], g[8], g[9], g[10], g[11],
+                                      g[12], g[13], rule, T)
+    # the actuator chain: channels sat(A u), plant input D c, body torque M u_p
+    for i in range(n_ch):
+        if A.shape[0] > 0:
+            c = 0.0
+            for j in range(3):
+                c += A[i, j] * u[j]
+        else:
+            c = u[i]
+        ch[i] = clip_scalar(c, lim[i]) if lim.shape[0] > 0 else c
+    n_in = D.shape[0] if D.shape[0] > 0 else n_ch
+    for i in range(n_in):
+        if D.shape[0] > 0:
+            s = 0.0
+            for j in range(n_ch):
+                s += D[i, j] * ch[j]
+            up[i] = s
+        else:
+            up[i] = ch[i]
+    for i in range(3):
+        if M.shape[0] > 0:
+            s = 0.0
+            for j in range(M.shape[1]):
+                s += M[i, j] * up[j]
+            tau[i] = s
+        else:
+            tau[i] = up[i]
+    for i in range(dx.shape[0]):
+        dx[i] = 0.0  # states of an inactive law stay where they are
+    quadrotor_derivative_into(W, xs[3:6], tau, Jd, d, dx[0:3], dx[3:6])
+    if obs_kind == EXACT_OBSERVER:
+        e1, e2 = obs_at[0], obs_at[1]
+        for i in range(3):
+            dx[e1 + i] = xs[e2 + i]
+            dx[e2 + i] = -rho_scalar(xs[e1 + i], xs[e2 + i], par[2], par[3], par[4], par[5], par[6], par[7], par[8])
+    elif obs_kind == FILTERED_OBSERVER:
+        xa, xa_dot, eta_hat1, eta_hat2, z = obs_at[0], obs_at[1], obs_at[2], obs_at[3], obs_at[4]
+        for i in range(3):
+            xa_ddot, eta_hat2_dot, z_dot = filtered_rates_scalar(
+                xs[i], x2[i], xs[xa + i], xs[xa_dot + i], xs[eta_hat1 + i], xs[eta_hat2 + i], xs[z + i], tau[i], Jd[i],
+                par[0], par[1], par[2], par[3], par[4], par[5], par[6], par[7], par[8])
+            dx[xa + i] = xs[xa_dot + i]
+            dx[xa_dot + i] = xa_ddot
+            dx[eta_hat1 + i] = xs[eta_hat2 + i]
+            dx[eta_hat2 + i] = eta_hat2_dot
+            dx[z + i] = z_dot
+    if law == CONSTRAINED:
+        for i in range(3):
+            dx[nu_at + i] = T[8, i]
+
+
+@segment_kernel
+def quadrotor_attitude_segment(x, opts, gains, ref, Jd, M, A, lim, D, d, obs_at, obs_par, h, limit, frozen, u_held,
+                               rec_x, rec_u, div_step, div_col, mats, vecs, rows):
+    """``opts[0]`` RK4 steps from step ``opts[1]`` for every member of ``x`` (B, n_x), in
+    place (``opts``: the integers of :func:`_segment`; ``mats``, ``vecs``, ``rows``: scratch)."""
+    n, k0, ctrl_every, law, rule, nu_at, n_ch, obs_kind, obs_on, rec_every = (
+        opts[0], opts[1], opts[2], opts[3], opts[4], opts[5], opts[6], opts[7], opts[8], opts[9])
+    B = x.shape[0]
+    NX = x.shape[1]
+    sampled = ctrl_every > 0
+    if obs_on and obs_kind == FILTERED_OBSERVER:
+        mode = WITH_ESTIMATE
+    elif obs_on and obs_kind == EXACT_OBSERVER:
+        mode = EXACT
+    elif law == BACKSTEPPING:
+        mode = INVERT
+    else:
+        mode = PLAIN
+    W, M3 = mats[0], mats[1]
+    T = vecs[0:11]
+    x2, gyro, est, rhs, wdot, u = vecs[11], vecs[12], vecs[13], vecs[14], vecs[15], vecs[17]
+    trig = vecs[18]
+    ks = rows[0:4]
+    k1, k2, k3, k4 = rows[0], rows[1], rows[2], rows[3]
+    xs, xn = rows[4], rows[5]
+    half = 0.5 * h
+    sixth = h / 6.0
+    for b in range(B):
+        xb = x[b]
+        g = gains[b]
+        rb = ref[b]
+        Jb = Jd[b]
+        db = d[b]
+        par = obs_par[b]
+        ub = u_held[b]
+        u_stage = ub if sampled else u
+        r = 0
+        for j in range(n):
+            k = k0 + j
+            rec = rec_every > 0 and k % rec_every == 0
+            # a command outside the stages: a new sample, or a frozen member's recording
+            if (sampled and k % ctrl_every == 0) or (frozen[b] and rec and not sampled):
+                nu = xb[nu_at:nu_at + 3] if nu_at >= 0 else xb[0:3]
+                _measure(xb, Jb, obs_kind, obs_at, par, trig, W, x2, gyro, est)
+                _command(law, rule, mode, xb[0:3], xb[3:6], trig, x2, nu, g, rb, Jb, db, est, T, u_stage, M3, rhs, wdot)
+            if frozen[b]:
+                if rec:
+                    for i in range(NX):
+                        rec_x[b, r, i] = xb[i]
+                    for i in range(3):
+                        rec_u[b, r, i] = u_stage[i]
+                    r += 1
+                continue
+            # RK4 (same stage order and sums as sim_core.integrators.rk4); one call site for
+            # the derivative keeps the compiled function small
+            for s in range(4):
+                if s == 0:
+                    for i in range(NX):
+                        xs[i] = xb[i]
+                else:
+                    c = h if s == 3 else half
+                    for i in range(NX):
+                        xs[i] = xb[i] + c * ks[s - 1, i]
+                _derivative(xs, u_stage, law, rule, nu_at, mode, sampled, g, rb, Jb, db, M, A, lim, D, n_ch, obs_kind,
+                            obs_at, par, mats, vecs, rows, ks[s])
+                if s == 0 and rec:
+                    for i in range(NX):
+                        rec_x[b, r, i] = xb[i]
+                    for i in range(3):
+                        rec_u[b, r, i] = u_stage[i]
+                    r += 1
+            for i in range(NX):
+                xn[i] = xb[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
+            bad = -1
+            for i in range(NX):
+                if not (np.isfinite(xn[i]) and abs(xn[i]) < limit):
+                    bad = i
+                    break
+            if bad >= 0:
+                frozen[b] = True
+                div_step[b] = k
+                div_col[b] = bad
+                continue
+            for i in range(NX):
+                xb[i] = xn[i]
