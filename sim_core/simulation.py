@@ -415,7 +415,8 @@ class Simulation:
             if only is None or "euler321" in only:
                 sig["euler321"] = euler321_from_quat(sig["q"])
         if "euler" in sig:
-            sig["euler_error"] = sig["euler"] - self.ref["euler"]
+            ref_e = self.ref["euler"] if sig["euler"].ndim == 2 else self.ref["euler"][:, None, :]
+            sig["euler_error"] = sig["euler"] - ref_e
         sig.update(self.plant.derived_signals(sig, self.ref))
         return sig
 

@@ -109,7 +109,7 @@ def test_live_stepping_in_segments_matches(peer):
 
 @pytest.mark.parametrize("sid, reason", [
     ("hu2011/normal", "controller adaptive_integral_sliding_mode"),
-    ("xuanmung2025/flight_step", "plant quadrotor_attitude"),
+    ("dong2016/dff", "plant relative_pose"),
     ("mehrabian2015/formation", "plant formation"),
 ])
 def test_uncovered_scenarios_say_why(scenario_doc, sid, reason):
