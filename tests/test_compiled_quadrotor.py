@@ -11,7 +11,6 @@ import pytest
 
 from attlab import catalog
 from sim_core import compiled_loop
-from sim_core.loops import quadrotor_attitude as loop
 from sim_core.scenario import apply_overrides, read_document, variant_document
 from sim_core.simulation import Simulation
 
