@@ -87,6 +87,7 @@ def _cmd_run(args) -> int:
             raise ScenarioError(f"--record-every: expected a whole number >= 1, got {args.record_every}")
         if args.out:
             _check_out_dir(Path(args.out))
+            _check_out_space(Path(args.out), document, args.members, args.seed, args.record_every)
         name = document.scenario.name
     except ScenarioError as e:
         print(f"error: {e}", file=sys.stderr)
@@ -114,6 +115,27 @@ def _cmd_run(args) -> int:
     else:
         _print_summary(summary)
     return 0 if result.status == "done" else 3
+
+
+def _check_out_space(out: Path, document, members: int, seed, record_every) -> None:
+    """Fail before the run when the recording --out would write cannot fit on its disk (it
+    is written chunk by chunk, so memory holds one chunk; the disk holds all of it, about
+    twice over while the NPZ is merged)."""
+    import shutil
+
+    from sim_core.batch import default_record_every, kept_every, record_bytes_per_member
+    from sim_core.scenario import ScenarioError
+    from sim_core.simulation import Simulation
+
+    probe = Simulation.from_document(document.doc, members=1, seed=seed, source=document.source, disperse=False)
+    every = record_every or default_record_every(probe, members)
+    need = 2 * record_bytes_per_member(probe, record_every=every) * members
+    free = shutil.disk_usage(out).free
+    if need > free:
+        samples = probe.n_steps // kept_every(probe, every) + 2
+        raise ScenarioError(f"--out {out}: the recording would take about {need / 2e9:.3g} GB ({members} members × "
+                            f"{samples} samples), twice that while it is merged, and {free / 1e9:.3g} GB are free: "
+                            "record fewer signals (record) or every n-th step (--record-every)")
 
 
 def _check_out_dir(out: Path) -> None:

@@ -7,6 +7,7 @@ from __future__ import annotations
 import asyncio
 import json
 import os
+import re
 import socket
 import subprocess
 import sys
@@ -37,10 +38,22 @@ def _viser_messages(raw: bytes) -> list[dict]:
     return list(msgspec.msgpack.decode(inner)["messages"])
 
 
+def _panel_labels() -> tuple[str, str]:
+    """The panel's labels of the slew demo's kp slider and wheel fault (its display names)."""
+    from attlab import api
+    from web.display import labels
+
+    names = labels(api.scenario_document(SLEW).scenario)
+    kp = names["controller.kp"]
+    return f"{kp.symbol} [{kp.unit}]", names["faults.wheel_x_weak"].label
+
+
 async def _viser_attack(url: str, headers: dict | None = None) -> str:
-    """Connect as a Viser client, find the `main.kp` slider, the wheel fault checkbox and the
-    Reset button, and send the GUI updates a browser would. Returns what happened."""
+    """Connect as a Viser client, find the kp slider, the wheel fault checkbox and the Reset
+    button, and send the GUI updates a browser would. Returns what happened."""
     import viser
+
+    kp_label, fault_label = _panel_labels()
 
     try:
         ws = await websockets.connect(url, subprotocols=[f"viser-v{viser.__version__}"], max_size=None,
@@ -59,7 +72,7 @@ async def _viser_attack(url: str, headers: dict | None = None) -> str:
                 return f"closed: {e}"
             for m in _viser_messages(raw):
                 label = str((m.get("props") or {}).get("label", ""))
-                if label in ("main.kp", "wheel_x_weak (loss_of_effectiveness)", "Reset"):
+                if label in (kp_label, fault_label, "Reset"):
                     uuids[label] = m["uuid"]
         if not uuids:
             return "connected, no GUI seen"
@@ -68,10 +81,10 @@ async def _viser_attack(url: str, headers: dict | None = None) -> str:
                "look_at": [0.0, 0.0, 0.0], "up_direction": [0.0, 0.0, 1.0]}
         try:
             await ws.send(msgspec.msgpack.encode(cam))
-            if "main.kp" in uuids:
-                await ws.send(msgspec.msgpack.encode({"type": "GuiUpdateMessage", "uuid": uuids["main.kp"],
+            if kp_label in uuids:
+                await ws.send(msgspec.msgpack.encode({"type": "GuiUpdateMessage", "uuid": uuids[kp_label],
                                                       "updates": {"value": 39.5}}))
-            fault = uuids.get("wheel_x_weak (loss_of_effectiveness)")
+            fault = uuids.get(fault_label)
             if fault:
                 await ws.send(msgspec.msgpack.encode({"type": "GuiUpdateMessage", "uuid": fault, "updates": {"value": True}}))
             await asyncio.sleep(1.0)
@@ -168,11 +181,19 @@ def test_a_job_whose_recording_is_too_large_is_refused_at_submit(lab_server):
     httpx.delete(f"{srv.url}/api/jobs/{ok.json()['id']}")
 
 
-def test_attlab_run_refuses_a_recording_too_large_for_memory(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "attlab.cli", "run", SLEW, "--members", "10",
-                        "--set", "integrator.duration=100000"], cwd=ROOT, capture_output=True, text=True, timeout=120)
+def test_attlab_run_refuses_a_recording_too_large_for_memory_or_disk(tmp_path):
+    """A recording kept in memory is bounded (4 GB) and one written by --out must fit on the
+    disk; both are refused before the run, naming the recording's size."""
+    from attlab import api
+    from sim_core.scenario import ScenarioError
+
+    with pytest.raises(ScenarioError, match="GB"):
+        api.run(SLEW, members=10, overrides={"integrator.duration": 100000.0}, record_every=1)
+    r = subprocess.run([sys.executable, "-m", "attlab.cli", "run", SLEW, "--members", "1000", "--record-every", "1",
+                        "--set", "integrator.duration=400000", "--out", str(tmp_path / "out")],
+                       cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert r.returncode == 2, r.stderr[-2000:]
-    assert "record" in r.stderr and "GB" in r.stderr and "Traceback" not in r.stderr
+    assert "--out" in r.stderr and "GB" in r.stderr and "free" in r.stderr and "Traceback" not in r.stderr
 
 
 def test_chunks_are_merged_into_the_same_result(lab_server):
@@ -307,7 +328,7 @@ def test_forwarded_for_does_not_pass_the_per_client_cap(lab_server):
 def test_a_link_or_a_foreign_page_cannot_open_sessions(lab_server):
     srv = lab_server()
     r = httpx.get(f"{srv.url}/live/new", params={"scenario": SLEW})  # a link: a page with a button
-    assert r.status_code == 200 and "<form method='post'" in r.text
+    assert r.status_code == 200 and re.search(r"<form method=[\"']post[\"']", r.text)
     foreign = httpx.post(f"{srv.url}/live/new", data={"scenario": SLEW}, headers={"Origin": "http://evil.example"})
     assert foreign.status_code == 403
     share = httpx.post(f"{srv.url}/api/share", json={"scenario": SLEW}).json()
