@@ -63,8 +63,11 @@ def test_mutated_documents_give_a_scenario_or_a_field_error(base, picks, drop):
         if drop and "." in path:
             parent, _, last = path.rpartition(".")
             holder = doc
-            for part in parent.split("."):
-                holder = holder[int(part)] if isinstance(holder, list) else holder[part]
+            try:  # a generated key with a dot in it makes the dotted path ambiguous: no drop then
+                for part in parent.split("."):
+                    holder = holder[int(part)] if isinstance(holder, list) else holder[part]
+            except (KeyError, IndexError, ValueError, TypeError):
+                holder = None
             if isinstance(holder, dict):
                 holder.pop(last, None)
                 continue
