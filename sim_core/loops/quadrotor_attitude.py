@@ -49,6 +49,7 @@ from sim_core.plants.quadrotor_attitude import (
     quadrotor_derivative_into,
 )
 from sim_core.loops import Segment
+from sim_core.loops.divergence import first_out_of_range
 
 if TYPE_CHECKING:
     from sim_core.simulation import Simulation
@@ -420,11 +421,7 @@ def quadrotor_attitude_segment(x, opts, gains, ref, Jd, M, A, lim, D, d, obs_at,
                     r += 1
             for i in range(NX):
                 xn[i] = xb[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
-            bad = -1
-            for i in range(NX):
-                if not (np.isfinite(xn[i]) and abs(xn[i]) < limit):
-                    bad = i
-                    break
+            bad = first_out_of_range(xn, NX, limit)
             if bad >= 0:
                 frozen[b] = True
                 div_step[b] = k

@@ -40,6 +40,7 @@ from sim_core.math.functions import clip_scalar
 from sim_core.math.quaternion import quat_angle_of, quat_error_into, quat_normalize_into
 from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
 from sim_core.loops import Segment
+from sim_core.loops.divergence import first_out_of_range
 from sim_core.streaming_metrics import N_ACC, N_PAR, MetricStream, metric_sample
 
 if TYPE_CHECKING:
@@ -379,11 +380,7 @@ def rigid_spacecraft_segment(x, n, k0, ctrl_every, law, gains, q_ref, w_ref, A, 
             for i in range(NX):
                 xn[i] = xb[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
             quat_normalize_into(q_n, q_n)
-            bad = -1
-            for i in range(NX):
-                if not (np.isfinite(xn[i]) and abs(xn[i]) < limit):
-                    bad = i
-                    break
+            bad = first_out_of_range(xn, NX, limit)
             if bad >= 0:
                 frozen[b] = True
                 div_step[b] = k

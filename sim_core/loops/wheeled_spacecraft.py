@@ -45,6 +45,7 @@ from sim_core.observers.finite_time_velocity import injection_into, observer_der
 from sim_core.observers.ref23_standin import ref23_observer_derivative_into, ref23_rate_into
 from sim_core.plants.rigid_spacecraft import wheel_momentum_into, wheeled_body_derivative_into
 from sim_core.loops import Segment
+from sim_core.loops.divergence import first_out_of_range
 from sim_core.sensors.attitude_noise import attitude_noise_into
 
 if TYPE_CHECKING:
@@ -416,11 +417,7 @@ def wheeled_spacecraft_segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w
             quat_normalize_into(qn, qn)
             if obs == 1:
                 quat_normalize_into(qhn, qhn)
-            bad = -1
-            for i in range(NX):
-                if not (np.isfinite(xn[i]) and abs(xn[i]) < limit):
-                    bad = i
-                    break
+            bad = first_out_of_range(xn, NX, limit)
             if bad >= 0:
                 frozen[b] = True
                 div_step[b] = k
