@@ -119,3 +119,27 @@ def session_pid(srv: "LabServer", exclude: set[int] = frozenset()) -> int:
              if len(ports - {srv.port}) >= 2 and pid not in exclude]
     assert found, "no live-session process found"
     return max(found)
+
+
+def compiled_and_python(doc, members=1, **kw):
+    """The same run compiled (the path the lab picks) and Python-stepped, seed 3: the compiled
+    Simulation and both Results."""
+    from sim_core.simulation import Simulation
+
+    fast = Simulation.from_document(doc, members=members, seed=3, compiled=True)
+    slow = Simulation.from_document(doc, members=members, seed=3, compiled=False)
+    return fast, fast.run(**kw), slow.run(**kw)
+
+
+def assert_same_run(a, b, tol):
+    """Two Results agree: signals and metrics to ``tol``, statuses and events exactly."""
+    import numpy as np
+
+    assert sorted(a.signals) == sorted(b.signals)
+    np.testing.assert_array_equal(a.t, b.t)
+    for k in a.signals:
+        np.testing.assert_allclose(a.signals[k], b.signals[k], rtol=0, atol=tol, err_msg=k)
+    for k in a.metrics:
+        np.testing.assert_allclose(a.metrics[k], b.metrics[k], rtol=0, atol=tol, err_msg=k)
+    assert [m.__dict__ for m in a.members] == [m.__dict__ for m in b.members]
+    assert [(round(t, 9), p, v) for t, p, v in a.events] == [(round(t, 9), p, v) for t, p, v in b.events]

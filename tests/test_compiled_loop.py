@@ -10,6 +10,7 @@ import pytest
 from sim_core import compiled_loop
 from sim_core.scenario import apply_overrides
 from sim_core.simulation import Simulation
+from tests.helpers import assert_same_run, compiled_and_python
 
 TOL = 1e-12
 
@@ -20,20 +21,11 @@ def peer(scenario_doc):
 
 
 def both(doc, members=1, **kw):
-    fast = Simulation.from_document(doc, members=members, seed=3, compiled=True)
-    slow = Simulation.from_document(doc, members=members, seed=3, compiled=False)
-    return fast, fast.run(**kw), slow.run(**kw)
+    return compiled_and_python(doc, members, **kw)
 
 
 def assert_same(a, b):
-    assert sorted(a.signals) == sorted(b.signals)
-    np.testing.assert_array_equal(a.t, b.t)
-    for k in a.signals:
-        np.testing.assert_allclose(a.signals[k], b.signals[k], rtol=0, atol=TOL, err_msg=k)
-    for k in a.metrics:
-        np.testing.assert_allclose(a.metrics[k], b.metrics[k], rtol=0, atol=TOL, err_msg=k)
-    assert [m.__dict__ for m in a.members] == [m.__dict__ for m in b.members]
-    assert [(round(t, 9), p, v) for t, p, v in a.events] == [(round(t, 9), p, v) for t, p, v in b.events]
+    assert_same_run(a, b, TOL)
 
 
 def test_peer_batch_matches_python_loop(peer):

@@ -16,6 +16,7 @@ from sim_core.claims import variant_document
 from sim_core.loops import wheeled_spacecraft
 from sim_core.scenario import apply_overrides, read_document
 from sim_core.simulation import Simulation
+from tests.helpers import assert_same_run, compiled_and_python
 
 TOL = 1e-9
 HU = [e for e in entries() if e.id.startswith("hu2017/")]
@@ -28,20 +29,11 @@ def _doc(path, variant=None, **over):
 
 
 def both(doc, members=1, **kw):
-    fast = Simulation.from_document(doc, members=members, seed=3, compiled=True)
-    slow = Simulation.from_document(doc, members=members, seed=3, compiled=False)
-    return fast, fast.run(**kw), slow.run(**kw)
+    return compiled_and_python(doc, members, **kw)
 
 
 def assert_same(a, b):
-    assert sorted(a.signals) == sorted(b.signals)
-    np.testing.assert_array_equal(a.t, b.t)
-    for k in a.signals:
-        np.testing.assert_allclose(a.signals[k], b.signals[k], rtol=0, atol=TOL, err_msg=k)
-    for k in a.metrics:
-        np.testing.assert_allclose(a.metrics[k], b.metrics[k], rtol=0, atol=TOL, err_msg=k)
-    assert [m.__dict__ for m in a.members] == [m.__dict__ for m in b.members]
-    assert [(round(t, 9), p, v) for t, p, v in a.events] == [(round(t, 9), p, v) for t, p, v in b.events]
+    assert_same_run(a, b, TOL)
 
 
 def assert_moved(res):
