@@ -82,7 +82,8 @@ class ControlPanel:
 
     def _build(self) -> None:
         gui, sim = self.gui, self.sim
-        with gui.add_folder("Run"):
+        self.run_folder = gui.add_folder("Run")
+        with self.run_folder:
             self.play = gui.add_button("Play / pause")
             self.play.on_click(lambda _: self.command({"cmd": "toggle"}))
             gui.add_button("Step").on_click(lambda _: self.command({"cmd": "step", "n": 1}))

@@ -31,6 +31,7 @@ import numpy as np
 
 from web.commands import (Compare, CommandError, Ensemble, Pause, Play, Reset, Set, Snapshot, Speed, Step, Toggle,
                           lab_command, parse_command, split_events)
+from web.session_history import SessionHistory
 
 FRAME_HZ = 30.0
 MAX_STEPS_PER_TICK = 5000
@@ -93,6 +94,7 @@ class LiveSession:
         self.stop = threading.Event()
         self.compare: Follower | None = None
         self.ensemble: Follower | None = None
+        self.history = SessionHistory(self.view.charts(self.sim), self.view.frame_signals)
         self._restart_timeline()
 
     def _restart_timeline(self) -> None:
@@ -125,12 +127,15 @@ class LiveSession:
             scene.build()
             self.servers.append(srv)
             self.scenes.append(scene)
-            if role == "control":
-                srv.gui.add_markdown(f"**{self.sim.scenario.name}**: {self.sim.scenario.description[:300]}")
+            if role == "control":  # the scenario's description is on the page, beside the view
                 self.panel = ControlPanel(srv.gui, self.sim, self.command)
+                # the readout and the charts right under the run controls, above the switches:
+                # at 1366x768 the view, the run controls and two charts show without scrolling
+                order = self.panel.run_folder.order + 0.01
             else:
                 srv.gui.add_markdown(f"**{self.sim.scenario.name}** (presenter view: watching only)")
-            self.plots.append(LivePlots(srv.gui, self.sim))
+                order = None
+            self.plots.append(LivePlots(srv.gui, self.sim, order=order))
         return self.servers[0].get_port(), self.servers[1].get_port()
 
     def clients(self) -> int:
@@ -190,6 +195,7 @@ class LiveSession:
         self.acc = 0.0
         self.status = "running"
         self._restart_timeline()
+        self.history.clear()
         for p in getattr(self, "plots", []):
             p.reset()
         # a comparison or an ensemble on stays on: rebuilt from t = 0, an event of the new timeline
@@ -408,11 +414,21 @@ class LiveSession:
             }
         return out
 
+    def export(self, fmt: str | None) -> dict:
+        """The session's history (:mod:`web.session_history`) as ``csv`` text or ``png`` bytes."""
+        with self.lock:
+            if fmt == "csv":
+                return {"ok": True, "data": self.history.csv()}
+            if fmt == "png":
+                return {"ok": True, "data": self.history.png(f"{self.sim.scenario.name} · t = {self.sim.t:.2f} s")}
+        return {"ok": False, "error": f"format: expected 'csv' or 'png', got {fmt!r}"}
+
     def render(self, dt_sim: float, draw_plots: bool, sig: dict, sig_c: dict | None = None,
                sig_e: dict | None = None) -> None:
         with self.lock:
             t, status = self.sim.t, self.status
             compare, members = self._mode()
+        self.history.push(t, sig, sig_c, sig_e)
         for srv, scene, plots in zip(self.servers, self.scenes, self.plots):
             plots.set_mode(compare, members)
             plots.push(t, sig, sig_c, sig_e)
@@ -466,7 +482,8 @@ class LiveSession:
                 if msg.get("cmd") == "shutdown":
                     self.stop.set()
                     return
-                reply = self.command(msg)
+                # a download of the history: asked by the lab server itself, never a session command
+                reply = self.export(msg.get("format")) if msg.get("cmd") == "export" else self.command(msg)
                 reply["type"] = "reply"
                 reply["id"] = msg.get("id")
                 self._send(reply)

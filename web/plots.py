@@ -14,6 +14,7 @@ import numpy as np
 WINDOW = 400
 COLORS = ["#d62728", "#2ca02c", "#1f77b4", "#9467bd", "#ff7f0e", "#8c564b"]
 PERCENTILES = (5.0, 50.0, 95.0)
+ASPECT = 2.8  # width / height of a chart: two fit under the run controls at 1366x768
 
 
 def chart_specs(sim) -> list:
@@ -52,7 +53,9 @@ class _Run:
 
 
 class LivePlots:
-    def __init__(self, gui, sim):
+    def __init__(self, gui, sim, order: float | None = None):
+        """``order``: where in the panel the readout and the charts go (Viser's order; after
+        everything else when None)."""
         import viser.uplot as up
 
         self.up = up
@@ -63,14 +66,16 @@ class LivePlots:
         self.compare: str | None = None  # the compare run's controller
         self.members = 0  # Monte Carlo members
         sig = sim.signals_now()
-        for title, name, fn in chart_specs(sim):
+        step = 0.001  # between ``order`` and the next element's order (Viser numbers them 1, 2, ...)
+        self.metrics = gui.add_markdown("", order=order)
+        for i, (title, name, fn) in enumerate(chart_specs(sim)):
             if name not in sig:
                 continue
             n = np.asarray(fn(sig[name])).shape[-1]
-            self.charts.append({"h": self._chart(title, n), "title": title, "name": name, "fn": fn, "n": n,
+            at = None if order is None else order + step * (i + 1)
+            self.charts.append({"h": self._chart(title, n, order=at), "title": title, "name": name, "fn": fn, "n": n,
                                 "main": deque(maxlen=WINDOW),
                                 "compare": deque(maxlen=WINDOW), "ensemble": deque(maxlen=WINDOW)})
-        self.metrics = gui.add_markdown("")
         self._relayout = False
         self.reset()
 
@@ -90,7 +95,7 @@ class LivePlots:
 
     def _chart(self, title: str, n: int, order: float | None = None):
         # x is the simulated time in seconds (not a date)
-        return self.gui.add_uplot(self._data(n, 2), self._series(n), bands=self._bands(n), title=title, aspect=2.0,
+        return self.gui.add_uplot(self._data(n, 2), self._series(n), bands=self._bands(n), title=title, aspect=ASPECT,
                                   scales={"x": self.up.Scale(time=False)}, order=order)
 
     def _series(self, n: int) -> tuple:

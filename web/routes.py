@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any, Optional
 
 from fastapi import APIRouter, Body, HTTPException, Request, WebSocket, WebSocketDisconnect
-from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, RedirectResponse
+from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, RedirectResponse, Response
 
 from sim_core import catalog
 from server.finite_json import NonFiniteNumber, loads_finite
@@ -130,7 +130,8 @@ def open_share(sid: str, request: Request):
 
 def _page(request: Request, s, control: bool) -> HTMLResponse:
     return render("live.html", sid=s.id, control=control, token_query=f"&token={s.token}" if control else "",
-                  viewer=f"/live/{s.id}/viser/{'control' if control else 'view'}/", presenter=f"/live/{s.id}/view")
+                  viewer=f"/live/{s.id}/viser/{'control' if control else 'view'}/", presenter=f"/live/{s.id}/view",
+                  scenario_name=s.doc.get("name", ""), description=s.doc.get("description", ""))
 
 
 def _session(request_or_ws, sid: str):
@@ -173,6 +174,26 @@ def live_state(sid: str, request: Request) -> dict:
             "switches": f.get("switches", {}), "diverged": f.get("diverged"),
             "compare": f.get("compare"), "ensemble": f.get("ensemble"), "errors": f.get("errors", []),
             "presenter_url": f"/live/{s.id}/view"}
+
+
+_DOWNLOADS = {"history.csv": ("csv", "text/csv; charset=utf-8"), "plots.png": ("png", "image/png")}
+
+
+@router.get("/api/live/{sid}/{name}", tags=["live"])
+def live_download(sid: str, name: str, request: Request):
+    """The session's history since its start or last reset (:mod:`web.session_history`):
+    ``history.csv``, a row per frame and a column per signal component, or ``plots.png``,
+    its charts. Read-only, like the state: the presenter view downloads them too."""
+    if name not in _DOWNLOADS:
+        raise HTTPException(404, f"no download {name!r}; expected one of {sorted(_DOWNLOADS)}")
+    s = _session(request, sid)
+    fmt, media = _DOWNLOADS[name]
+    reply = _manager(request).command(s, {"cmd": "export", "format": fmt}, timeout=30.0)
+    if not reply.get("ok"):
+        raise RequestError(409, [{"path": "session", "message": str(reply.get("error"))}])
+    stem = re.sub(r"[^A-Za-z0-9_.-]+", "_", str(s.doc.get("name") or "session"))
+    return Response(reply["data"], media_type=media,
+                    headers={"content-disposition": f'attachment; filename="{stem}-{s.id}-{name}"'})
 
 
 @router.post("/api/live/{sid}/command", tags=["live"])

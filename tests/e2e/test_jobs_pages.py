@@ -1,6 +1,6 @@
 """Batch jobs in a real browser: submit from the /jobs form, follow the progress bar, open
 /jobs/{id} and check what it draws (histograms, envelopes, a sweep curve, a paper case's
-claims) and what its download links give."""
+claims) and what its download links give. Saves the README's screenshot of a job's result."""
 
 import csv
 import io
@@ -9,6 +9,7 @@ import httpx
 import numpy as np
 
 from tests.e2e.conftest import ARTIFACTS
+from tests.e2e.test_compare_ensemble import SCREENSHOTS
 
 PEER = "peers/basilisk_mrp_feedback"
 JOB_TIMEOUT = 90_000  # ms
@@ -63,6 +64,8 @@ def test_form_submits_a_job_that_is_followed_drawn_and_downloaded(page, lab, tmp
     page.wait_for_selector("#results[data-drawn='1']", timeout=JOB_TIMEOUT)
     ARTIFACTS.mkdir(exist_ok=True)
     page.screenshot(path=str(ARTIFACTS / "job_page.png"), full_page=True)
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(SCREENSHOTS / "job_result.png"))
 
     # a histogram per metric; energy's bins hold the 6 members
     names = page.locator("figure.histogram").evaluate_all("fs => fs.map(f => f.dataset.name)")
