@@ -248,6 +248,7 @@ def _cmd_serve(args) -> int:
     from web.app import create_lab_app
 
     kernel_cache.ensure()  # load or build the kernels here, before any worker process starts
+    kernel_cache.build_parts_in_background()  # a cold machine: the compiled loops, while the lab serves
     cfg = dict(data_dir=Path(args.data), dask_address=args.dask, max_attempts=args.max_attempts,
                cors_origins=args.cors_origin or [])
     try:

@@ -6,8 +6,12 @@
   servers) to the first frame on the session's WebSocket;
 - live, browser (``--browser``, Debian's Chromium through Playwright): from ``page.goto`` of
   ``/live/new`` to the 3-D canvas inside the viewer and the panel's first control;
-- cold kernel cache: ``attlab serve`` on an empty ``--cache-dir`` (it compiles every kernel
-  under the cache lock before it answers), against the same with the cache warm;
+- cold kernel cache: ``attlab serve`` on an empty ``--cache-dir`` (it compiles the core's
+  kernels under the cache lock before it answers, and starts building the compiled loops in
+  the background), then the first live frame of the lab's default scenario
+  (``demos/spacecraft_slew``, whose loop is then built or being built), against the same
+  with the cache warm; and ``attlab run peers/basilisk_mrp_feedback`` on an empty cache
+  (the core and the one loop it runs) against the same warm;
 - ``scripts/lab`` on an environment that is already current (the README's first command the
   second time: it checks its install stamp and installs nothing) against ``attlab serve``
   started directly, in the same run.
@@ -34,15 +38,17 @@ sys.path.insert(0, str(ROOT))
 from tests.helpers import LabServer  # noqa: E402
 
 SCENARIO = "hu2017/case_c"
+DEFAULT_SCENARIO = "demos/spacecraft_slew"  # the gallery's first button
+PEER = "peers/basilisk_mrp_feedback"
 CHROMIUM_ARGS = ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
                  "--disable-background-networking"]
 
 
-async def first_frame(srv) -> float:
+async def first_frame(srv, scenario: str = SCENARIO) -> float:
     import websockets
 
     t0 = time.perf_counter()
-    r = httpx.post(f"{srv.url}/live/new", data={"scenario": SCENARIO}, timeout=120)
+    r = httpx.post(f"{srv.url}/live/new", data={"scenario": scenario}, timeout=300)
     sid, token = r.headers["location"].split("/live/")[1].split("?token=")
     async with websockets.connect(f"ws://127.0.0.1:{srv.port}/ws/live/{sid}?token={token}") as ws:
         while json.loads(await ws.recv()).get("type") != "frame":
@@ -71,6 +77,16 @@ def browser_load(srv) -> tuple[float, float]:
         panel = time.perf_counter() - t0
         b.close()
     return canvas, panel
+
+
+def cli_run(cache: Path) -> float:
+    """Wall seconds of ``attlab run PEER --json`` with its kernel cache in ``cache``."""
+    import subprocess
+
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "attlab.cli", "run", PEER, "--json", "--cache-dir", str(cache)], cwd=ROOT,
+                   check=True, stdout=subprocess.DEVNULL)
+    return time.perf_counter() - t0
 
 
 def scripts_lab_ready() -> float:
@@ -123,14 +139,22 @@ def main() -> int:
         t0 = time.perf_counter()
         srv = LabServer(Path(d) / "data", "--cache-dir", str(Path(d) / "cache"), start_timeout=300).start()
         cold = time.perf_counter() - t0
+        cold_frame = asyncio.run(first_frame(srv, DEFAULT_SCENARIO))
         srv.stop()
         t0 = time.perf_counter()
         srv = LabServer(Path(d) / "data", "--cache-dir", str(Path(d) / "cache")).start()
         warm = time.perf_counter() - t0
+        warm_frame = asyncio.run(first_frame(srv, DEFAULT_SCENARIO))
         srv.stop()
+    with tempfile.TemporaryDirectory() as d:
+        run_cold = cli_run(Path(d) / "cache")
+        run_warm = cli_run(Path(d) / "cache")
     lab_times = [scripts_lab_ready() for _ in range(args.repeat)]
     med = statistics.median
-    print(f"cold kernel cache: attlab serve ready in {cold:.2f} s; the same with the cache warm {warm:.2f} s")
+    print(f"cold kernel cache: attlab serve ready in {cold:.2f} s, then the first live frame of {DEFAULT_SCENARIO} "
+          f"{cold_frame:.2f} s later ({cold + cold_frame:.2f} s in all); with the cache warm {warm:.2f} s and "
+          f"{warm_frame:.2f} s")
+    print(f"cold kernel cache: attlab run {PEER} --json {run_cold:.2f} s; warm {run_warm:.2f} s")
     print(f"scripts/lab (environment current) ready: median {med(lab_times):.2f} s = "
           f"{med(lab_times) / med(serve):.2f}x attlab serve started directly")
     print(f"attlab serve ready: median {med(serve):.2f} s (runs: {', '.join(f'{x:.2f}' for x in serve)})")

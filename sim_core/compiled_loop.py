@@ -13,6 +13,7 @@ from __future__ import annotations
 from types import ModuleType
 from typing import TYPE_CHECKING
 
+from sim_core import kernel_cache
 from sim_core.loops import Segment, quadrotor_attitude, rigid_spacecraft, wheeled_spacecraft
 
 if TYPE_CHECKING:
@@ -43,10 +44,26 @@ def not_covered(sim: "Simulation") -> str | None:
     return "; ".join(dict.fromkeys(inside or reasons))
 
 
+def part_name(loop: ModuleType) -> str:
+    """The loop's name as a part of the kernel cache (its module's name)."""
+    return loop.__name__.rsplit(".", 1)[1]
+
+
+def ready(loop: ModuleType) -> ModuleType:
+    """``loop`` with its kernels loadable: built and sealed in the kernel cache the first time
+    any process on this machine runs it (:func:`sim_core.kernel_cache.part_ready`)."""
+    from numba.core.dispatcher import Dispatcher
+
+    dispatchers = [v for v in vars(loop).values()
+                   if isinstance(v, Dispatcher) and v.py_func.__module__ == loop.__name__]
+    kernel_cache.part_ready(part_name(loop), loop.warm, dispatchers)
+    return loop
+
+
 def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     """Run ``n`` covered steps of ``sim``; with ``record``, the segment carries the recording
     steps and their stage-1 signals. ``sim`` is read, never written: the caller applies it."""
-    return loop_for(sim).advance(sim, n, record)
+    return ready(loop_for(sim)).advance(sim, n, record)
 
 
 def metrics_in_loop(sim: "Simulation", stream) -> bool:
@@ -60,14 +77,12 @@ def metrics_in_loop(sim: "Simulation", stream) -> bool:
 def advance_with_metrics(sim: "Simulation", n: int, keep_every: int, stream) -> Segment:
     """Run ``n`` covered steps, sampling the metrics into ``stream`` in the loop and keeping
     every ``keep_every``-th step's stage-1 signals."""
-    return loop_for(sim).advance_with_metrics(sim, n, keep_every, stream)
+    return ready(loop_for(sim)).advance_with_metrics(sim, n, keep_every, stream)
 
 
-def warm() -> None:
-    """Compile (or load) every loop's kernels (called under the kernel cache's lock)."""
-    from sim_core import streaming_metrics
-
-    streaming_metrics.warm()
-    for loops in LOOPS.values():
-        for loop in loops:
-            loop.warm()
+def warm(plants: list[str] | None = None, first: tuple[str, ...] = ()) -> None:
+    """Build (or find built) every loop of ``plants`` (default: all), each under its lock,
+    the loops named in ``first`` before the others."""
+    loops = [m for kind, ms in LOOPS.items() if plants is None or kind in plants for m in ms]
+    for loop in sorted(loops, key=lambda m: part_name(m) not in first):
+        ready(loop)

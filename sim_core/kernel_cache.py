@@ -19,6 +19,14 @@ process that loads it dies with SIGSEGV. This module makes the cache safe:
   kernel module and calls the compiled loop once, so that every signature the lab uses is on
   disk, then writes ``MANIFEST.json``: the SHA-256 of every cache file and the stamp
   (mtime, size) of every source file numba compares against.
+* **Compiled loops are built when first run.** Each closed loop of :mod:`sim_core.loops` is
+  a *part* of the cache, compiled the first time a process runs it (:func:`part_ready`), under
+  a lock of its own (``<key>.<part>.lock``), and sealed by its own manifest
+  (``MANIFEST.<part>.json``): a cold start compiles only the kernels every run needs and the
+  loop it runs, and two processes building two different loops use both cores. The core's
+  manifest leaves the parts' files out; a part's leftovers from a killed build are never
+  loaded (numba reads a loop's files only after :func:`part_ready` sealed them) and are
+  removed before its next build.
 * **A cache is used only if it matches its manifest.** A process that finds the manifest
   missing (a build killed half-way), a file changed or added (a corrupt or foreign cache, or
   one written outside the lock) or a source stamp changed (numba would recompile) takes the
@@ -38,7 +46,7 @@ import shutil
 import sys
 import time
 from pathlib import Path
-from typing import Iterator
+from typing import Callable, Iterable, Iterator
 
 log = logging.getLogger("attlab.kernels")
 
@@ -118,7 +126,7 @@ def _configure_numba(d: Path) -> None:
 def _file_hashes(d: Path) -> dict[str, str]:
     out = {}
     for f in sorted(d.rglob("*")):
-        if f.is_file() and f.name != MANIFEST:
+        if f.is_file() and not f.name.startswith("MANIFEST."):  # the manifests (core, parts, temporary)
             out[f.relative_to(d).as_posix()] = hashlib.sha256(f.read_bytes()).hexdigest()
     return out
 
@@ -127,18 +135,38 @@ def _source_stamps() -> dict[str, list]:
     return {f.relative_to(_SOURCE_ROOT).as_posix(): [f.stat().st_mtime_ns, f.stat().st_size] for f in _sources()}
 
 
-def problem(d: Path | None = None) -> str | None:
-    """Why the cache in ``d`` must not be loaded (None: it matches its manifest)."""
-    d = d or cache_dir()
+#: the lazily built parts (:mod:`sim_core.loops` modules; :mod:`sim_core.compiled_loop` names them)
+PARTS: tuple[str, ...] = ("rigid_spacecraft", "wheeled_spacecraft", "quadrotor_attitude")
+
+
+def _part_of(name: str) -> str | None:
+    """The part a cache file belongs to, None for the core's: numba keeps a source folder's
+    files in ``<folder>_<digest>/`` and names them ``<module>.<function>-<line>...``
+    (``guf-<module>...`` for generalized ufuncs); the loops are modules of ``sim_core/loops``."""
+    folder, _, base = name.rpartition("/")
+    if not folder.rsplit("/", 1)[-1].startswith("loops_"):
+        return None
+    base = base[4:] if base.startswith("guf-") else base
+    stem = base.split(".", 1)[0]
+    return stem if stem in PARTS else None
+
+
+def _part_manifest(d: Path, part: str) -> Path:
+    return d / f"MANIFEST.{part}.json"
+
+
+def _read_manifest(path: Path) -> tuple[dict | None, str | None]:
     try:
-        manifest = json.loads((d / MANIFEST).read_text())
+        return json.loads(path.read_text()), None
     except FileNotFoundError:
-        return "no manifest (never built, or a build was interrupted)"
+        return None, "no manifest (never built, or a build was interrupted)"
     except (OSError, ValueError) as e:
-        return f"unreadable manifest ({e})"
+        return None, f"unreadable manifest ({e})"
+
+
+def _compare(manifest: dict, have: dict[str, str]) -> str | None:
     if manifest.get("sources") != _source_stamps():
         return "source files changed since the cache was built"
-    have = _file_hashes(d)
     want = manifest.get("files", {})
     for name, sha in want.items():
         if name not in have:
@@ -151,6 +179,24 @@ def problem(d: Path | None = None) -> str | None:
     return None
 
 
+def problem(d: Path | None = None) -> str | None:
+    """Why the core of the cache in ``d`` must not be loaded (None: it matches its manifest)."""
+    d = d or cache_dir()
+    manifest, why = _read_manifest(d / MANIFEST)
+    if manifest is None:
+        return why
+    return _compare(manifest, {k: v for k, v in _file_hashes(d).items() if _part_of(k) is None})
+
+
+def part_problem(part: str, d: Path | None = None) -> str | None:
+    """Why the compiled loop ``part`` in ``d`` must not be loaded (None: sealed and intact)."""
+    d = d or cache_dir()
+    manifest, why = _read_manifest(_part_manifest(d, part))
+    if manifest is None:
+        return why
+    return _compare(manifest, {k: v for k, v in _file_hashes(d).items() if _part_of(k) == part})
+
+
 def _move_aside(d: Path, reason: str) -> None:
     if not d.exists():
         return
@@ -161,11 +207,14 @@ def _move_aside(d: Path, reason: str) -> None:
     log.warning("kernel cache %s: %s; moved aside to %s and rebuilding", d, reason, aside.name)
 
 
-def _write_manifest(d: Path) -> None:
-    tmp = d / f"{MANIFEST}.{os.getpid()}.tmp"
-    tmp.write_text(json.dumps({"files": _file_hashes(d), "sources": _source_stamps(),
+def _write_manifest(d: Path, part: str | None = None) -> None:
+    """Seal the core (``part`` None) or one part: the SHA-256 of each of its files."""
+    target = d / MANIFEST if part is None else _part_manifest(d, part)
+    files = {k: v for k, v in _file_hashes(d).items() if _part_of(k) == part}
+    tmp = target.with_name(f"{target.name}.{os.getpid()}.tmp")
+    tmp.write_text(json.dumps({"files": files, "sources": _source_stamps(),
                                "built": time.strftime("%Y-%m-%dT%H:%M:%S")}))
-    os.replace(tmp, d / MANIFEST)
+    os.replace(tmp, target)
 
 
 #: a cache of other sources (an older checkout) unused this long is removed at the next build
@@ -190,10 +239,67 @@ def _prune(d: Path) -> None:
 
 
 def _warm() -> None:
-    """Compile what is compiled lazily (on first call), so it is on disk before the manifest."""
-    from sim_core import compiled_loop
+    """Compile the core's kernels that compile on first call, so they are on disk before the
+    manifest (the loops are parts, built by :func:`part_ready`)."""
+    from sim_core import streaming_metrics
 
-    compiled_loop.warm()
+    streaming_metrics.warm()
+
+
+def _lock(path: str):
+    from filelock import FileLock, Timeout
+
+    lock = FileLock(path)
+    try:
+        lock.acquire(timeout=LOCK_TIMEOUT)
+    except Timeout as e:
+        raise RuntimeError(f"kernel cache: another process has been compiling for over "
+                           f"{LOCK_TIMEOUT:.0f} s (lock {lock.lock_file})") from e
+    return lock
+
+
+def part_ready(part: str, warm: Callable[[], None], dispatchers: Iterable = ()) -> None:
+    """Make the compiled loop ``part`` loadable in this process: sealed already, or built now
+    under its lock by calling ``warm`` (which compiles it once), then sealed. Should the core
+    no longer match its manifest (the sources were edited under a running process), the loop
+    compiles in memory only (``dispatchers``' disk cache off) and nothing is written."""
+    done = _state.setdefault("parts", set())
+    if part in done:  # type: ignore[operator]
+        return
+    d = cache_dir()
+    if part_problem(part, d) is None:
+        done.add(part)  # type: ignore[attr-defined]
+        return
+    lock = _lock(str(d) + f".{part}.lock")
+    try:
+        why = part_problem(part, d)
+        if why is None:  # another process built it while this one waited
+            done.add(part)  # type: ignore[attr-defined]
+            return
+        core = problem(d)
+        if core is not None:
+            from numba.core.caching import NullCache
+
+            log.warning("kernel cache %s: %s; the %s loop compiles in memory for this process", d, core, part)
+            for f in dispatchers:
+                f._cache = NullCache()
+            warm()
+            done.add(part)  # type: ignore[attr-defined]
+            return
+        if not why.startswith("no manifest"):  # a sealed loop spoilt since: said, then rebuilt
+            log.warning("kernel cache %s: %s loop: %s; rebuilding it", d, part, why)
+        for f in d.rglob("*"):  # a killed build's leftovers, or the spoilt files
+            if f.is_file() and _part_of(f.relative_to(d).as_posix()) == part:
+                f.unlink()
+        if sys.stderr.isatty():
+            print(f"compiling the {part} loop (first run of it on this machine)...", file=sys.stderr, flush=True)
+        t0 = time.perf_counter()
+        warm()
+        _write_manifest(d, part)
+        log.info("kernel cache %s: %s loop built in %.1f s (%s)", d, part, time.perf_counter() - t0, why)
+        done.add(part)  # type: ignore[attr-defined]
+    finally:
+        lock.release()
 
 
 @contextlib.contextmanager
@@ -207,14 +313,7 @@ def kernels_ready() -> Iterator[None]:
             os.utime(d / MANIFEST)  # last used (see _prune)
         yield
         return
-    from filelock import FileLock, Timeout
-
-    lock = FileLock(str(d) + ".lock")
-    try:
-        lock.acquire(timeout=LOCK_TIMEOUT)
-    except Timeout as e:
-        raise RuntimeError(f"kernel cache {d}: another process has been compiling for over "
-                           f"{LOCK_TIMEOUT:.0f} s (lock {lock.lock_file})") from e
+    lock = _lock(str(d) + ".lock")
     try:
         why = problem(d)
         if why is None:  # another process built it while this one waited
@@ -234,10 +333,28 @@ def kernels_ready() -> Iterator[None]:
         lock.release()
 
 
+def build_parts_in_background(first: tuple[str, ...] = ("wheeled_spacecraft",)) -> "subprocess.Popen | None":
+    """On a machine where some compiled loop is not built yet, start a low-priority process
+    that builds each of them (under their locks; ``first``, the lab's default scenario's loop,
+    first), so that the lab's first live sessions find their loop ready or being built; None
+    when every loop is built already. ``attlab serve`` calls it once its own kernels are loaded."""
+    import subprocess
+
+    d = cache_dir()
+    if all(part_problem(p, d) is None for p in PARTS):
+        return None
+    env = dict(os.environ, **{ENV_VAR: str(d.parent.parent)})
+    code = ("import os; os.nice(10); from sim_core import compiled_loop; "
+            f"compiled_loop.warm(first={tuple(first)!r})")
+    return subprocess.Popen([sys.executable, "-c", code], env=env, stdin=subprocess.DEVNULL,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
 def ensure() -> Path:
-    """Load (or build, under the lock) every kernel in this process and return the cache
+    """Load (or build, under the lock) the core's kernels in this process and return the cache
     folder. The server and ``attlab verify`` call it before they start worker processes, so
-    workers only ever read a sealed cache."""
+    workers only ever read a sealed core (a loop is built by the first process that runs it,
+    under its own lock: :func:`part_ready`)."""
     import sim_core  # noqa: F401  (its import runs kernels_ready)
 
     return cache_dir()

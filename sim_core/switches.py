@@ -50,3 +50,19 @@ def finite(v: Any) -> float:
 def switch(path: str, kind: str, group: str, label: str, get: Callable[[], Any], set: Callable[[Any], None],
            **spec: Any) -> Switch:
     return Switch(SwitchSpec(path=path, kind=kind, group=group, label=label, **spec), get, set)
+
+
+def _plain(v: Any) -> Any:
+    """A switch value as JSON: numbers finite (a non-finite one as None), arrays as lists."""
+    if isinstance(v, (bool, str)) or v is None:
+        return v
+    a = np.asarray(v, dtype=float)
+    if a.ndim == 0:
+        return float(a) if np.isfinite(a) else None
+    return [x if np.isfinite(x) else None for x in a.ravel().tolist()]
+
+
+def table_rows(sim: Any) -> list[dict]:
+    """``sim``'s switch table for an API client: each :class:`SwitchSpec`'s fields and the
+    switch's ``value`` now (member 0 for per-member gains), in the table's order."""
+    return [dict(sw.spec.model_dump(), value=_plain(sw.get())) for sw in sim.switch_table().values()]

@@ -85,8 +85,65 @@ def _copy_of(sealed: Path, dest: Path) -> Path:
     return d
 
 
-def _data_files(d: Path) -> list[Path]:
-    return sorted(d.rglob("*.nbc"), key=lambda p: p.stat().st_size)
+def _data_files(d: Path, part: str | None = None) -> list[Path]:
+    """The machine-code files of the core (``part`` None) or of one compiled loop."""
+    from sim_core.kernel_cache import _part_of
+
+    return sorted((f for f in d.rglob("*.nbc") if _part_of(f.relative_to(d).as_posix()) == part),
+                  key=lambda p: p.stat().st_size)
+
+
+def _sealed_state(home: Path) -> list:
+    code = "from sim_core import kernel_cache as k; print([k.problem()] + [k.part_problem(p) for p in k.PARTS])"
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=_env(home), capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return _last_list(out.stdout)
+
+
+def _last_list(text: str) -> list:
+    import ast
+
+    return ast.literal_eval(text.strip().splitlines()[-1])
+
+
+def test_a_cold_run_builds_only_the_loop_it_runs(sealed_cache):
+    """The peer run built the core and the rigid-spacecraft loop, not the other loops."""
+    (d,) = _kernel_dirs(sealed_cache)
+    assert _data_files(d, "rigid_spacecraft") and (d / "MANIFEST.rigid_spacecraft.json").exists()
+    for other in ("wheeled_spacecraft", "quadrotor_attitude"):
+        assert not _data_files(d, other) and not (d / f"MANIFEST.{other}.json").exists()
+    state = _sealed_state(sealed_cache)
+    assert state[:2] == [None, None] and all("no manifest" in w for w in state[2:])
+
+
+def test_flipped_byte_in_a_loop_rebuilds_that_loop_only(sealed_cache, tmp_path):
+    d = _copy_of(sealed_cache, tmp_path / "home")
+    victim = _data_files(d, "rigid_spacecraft")[-1]
+    raw = bytearray(victim.read_bytes())
+    raw[len(raw) // 2] ^= 0xFF
+    victim.write_bytes(bytes(raw))
+    core = (d / "MANIFEST.json").read_bytes()
+    r = _finish(_start(PEER, _env(tmp_path / "home")), "run on a corrupted loop")
+    _assert_peer(r["summary"], "run on a corrupted loop")
+    assert "rigid_spacecraft loop" in r["stderr"] and "differs from its manifest" in r["stderr"]
+    assert "moved aside" not in r["stderr"] and (d / "MANIFEST.json").read_bytes() == core
+    assert _sealed_state(tmp_path / "home")[:2] == [None, None]
+
+
+def test_leftovers_of_a_killed_loop_build_are_never_loaded(sealed_cache, tmp_path):
+    """A loop's files without their manifest (its build was killed after numba wrote them):
+    here another function's machine code under the wheeled loop's names, which would crash a
+    process that loaded it. The run removes them and builds the loop."""
+    d = _copy_of(sealed_cache, tmp_path / "home")
+    rigid = _data_files(d, "rigid_spacecraft")[-1]
+    index = rigid.with_name(rigid.name.replace(".1.nbc", ".nbi"))
+    for f in (rigid, index):
+        (f.parent / f.name.replace("rigid_spacecraft", "wheeled_spacecraft")).write_bytes(f.read_bytes())
+    core = (d / "MANIFEST.json").read_bytes()
+    r = _finish(_start("hu2017/case_c", _env(tmp_path / "home")), "run over a killed loop build")
+    assert r["summary"]["status"] == "done" and r["summary"]["compiled"] is True
+    assert "moved aside" not in r["stderr"] and (d / "MANIFEST.json").read_bytes() == core
+    assert _sealed_state(tmp_path / "home")[:3] == [None, None, None]
 
 
 def test_flipped_byte_in_cache_is_rebuilt(sealed_cache, tmp_path):
@@ -147,8 +204,9 @@ def test_build_killed_half_way_is_rebuilt(tmp_path):
 
 
 def test_every_bundled_plant_and_law_leaves_the_cache_sealed(sealed_cache, tmp_path):
-    """No kernel is compiled outside the lock: after runs of every plant kind, observer, sensor
-    model and compiled law, the cache still matches the manifest its build wrote."""
+    """No kernel is compiled outside a lock: after runs of every plant kind, observer, sensor
+    model and compiled law (two loops built at once by two processes), the core still matches
+    the manifest its build wrote, and every loop matches its own."""
     home = tmp_path / "home"
     d = _copy_of(sealed_cache, home)
     before = (d / "MANIFEST.json").read_bytes()
@@ -156,9 +214,7 @@ def test_every_bundled_plant_and_law_leaves_the_cache_sealed(sealed_cache, tmp_p
                                              "hu2017/noise", "hu2011/normal", "peers/basilisk_mrp_feedback")]
     for p in procs:
         assert _finish(p, "a bundled run")["summary"]["status"] in ("done", "diverged")
-    code = "from sim_core import kernel_cache as k; print(k.problem())"
-    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=_env(home), capture_output=True, text=True)
-    assert out.stdout.strip() == "None", out.stdout + out.stderr
+    assert _sealed_state(home) == [None, None, None, None]
     assert (d / "MANIFEST.json").read_bytes() == before
 
 

@@ -414,6 +414,15 @@ class LiveSession:
             }
         return out
 
+    def switch_table(self) -> list[dict]:
+        """Every switch of the main run as its component declares it (path, kind, group,
+        label, choices, range; :class:`sim_core.switches.SwitchSpec`) with its value now: what
+        the panel draws its widgets from, for API clients."""
+        from sim_core.switches import table_rows
+
+        with self.lock:
+            return table_rows(self.sim)
+
     def export(self, fmt: str | None) -> dict:
         """The session's history (:mod:`web.session_history`) as ``csv`` text or ``png`` bytes."""
         with self.lock:
@@ -482,8 +491,14 @@ class LiveSession:
                 if msg.get("cmd") == "shutdown":
                     self.stop.set()
                     return
-                # a download of the history: asked by the lab server itself, never a session command
-                reply = self.export(msg.get("format")) if msg.get("cmd") == "export" else self.command(msg)
+                # a download of the history or the switch table: asked by the lab server itself,
+                # never a session command
+                if msg.get("cmd") == "export":
+                    reply = self.export(msg.get("format"))
+                elif msg.get("cmd") == "switch_table":
+                    reply = {"ok": True, "data": self.switch_table()}
+                else:
+                    reply = self.command(msg)
                 reply["type"] = "reply"
                 reply["id"] = msg.get("id")
                 self._send(reply)
@@ -508,7 +523,16 @@ def _free_port(host: str) -> int:
 def session_main(doc: dict, seed: int | None, key: str, conn) -> None:
     """Entry point of a live-session process; ``key`` opens its Viser servers."""
     try:
+        from sim_core import compiled_loop, kernel_cache
+
         session = LiveSession(doc, seed, conn)
+        # the compiled loop that runs it, built before the first frame on a machine that has
+        # not run it yet (or waited for, while another process builds it): a session steps the
+        # same way from its first step, so a share link replays it exactly
+        loop = compiled_loop.loop_for(session.sim)
+        if loop is not None and kernel_cache.part_problem(compiled_loop.part_name(loop)) is not None:
+            conn.send({"type": "building", "parts": [compiled_loop.part_name(loop)]})
+            compiled_loop.ready(loop)
         ports = session.start_viser(key)
         conn.send({"type": "ready", "ports": ports})
     except Exception as e:

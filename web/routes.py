@@ -176,6 +176,17 @@ def live_state(sid: str, request: Request) -> dict:
             "presenter_url": f"/live/{s.id}/view"}
 
 
+@router.get("/api/live/{sid}/switches", tags=["live"])
+def live_switches(sid: str, request: Request) -> list[dict]:
+    """The session's switch table (:class:`sim_core.switches.SwitchSpec` fields and ``value``):
+    the paths a ``set`` command takes, their kind, range or choices, as the panel shows them."""
+    s = _session(request, sid)
+    reply = _manager(request).command(s, {"cmd": "switch_table"})
+    if not reply.get("ok"):
+        raise RequestError(409, [{"path": "session", "message": str(reply.get("error"))}])
+    return reply["data"]
+
+
 _DOWNLOADS = {"history.csv": ("csv", "text/csv; charset=utf-8"), "plots.png": ("png", "image/png")}
 
 

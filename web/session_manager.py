@@ -82,10 +82,7 @@ class SessionManager:
         proc = self._ctx.Process(target=session_main, args=(doc, seed, key, child), daemon=True)
         proc.start()
         child.close()
-        if not parent.poll(timeout):
-            proc.kill()
-            raise RuntimeError("the live session did not start in time")
-        msg = parent.recv()
+        msg = self._first_message(proc, parent, timeout)
         if msg.get("type") != "ready":
             proc.join(timeout=5)
             raise ValueError(msg.get("error", "the live session failed to start"))
@@ -96,6 +93,23 @@ class SessionManager:
             self.sessions[sid] = s
         threading.Thread(target=self._reader, args=(s,), daemon=True, name=f"live-{sid}").start()
         return s
+
+    @staticmethod
+    def _first_message(proc, conn, timeout: float) -> dict:
+        """The session's "ready" (or its error); past a "building" message (its compiled loops
+        are being built, the first time this machine runs them) the wait is the kernel
+        cache's lock timeout instead of ``timeout``."""
+        from sim_core.kernel_cache import LOCK_TIMEOUT
+
+        wait = timeout
+        while True:
+            if not conn.poll(wait):
+                proc.kill()
+                raise RuntimeError("the live session did not start in time")
+            msg = conn.recv()
+            if msg.get("type") != "building":
+                return msg
+            wait = LOCK_TIMEOUT
 
     def get(self, sid: str) -> Session | None:
         return self.sessions.get(sid)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Any
 
 from fastapi import APIRouter, Body, HTTPException
@@ -19,6 +20,15 @@ def _summary(e) -> ScenarioSummary:
     return ScenarioSummary(id=e.id, name=e.name, description=e.description,
                            plant=str((doc.get("plant") or {}).get("kind", "")),
                            variants=list((doc.get("variants") or {}).keys()), claims=len(doc.get("claims") or []))
+
+
+@lru_cache(maxsize=256)  # one per bundled scenario: a one-member Simulation is built once
+def _switches(scenario_id: str) -> list[dict]:
+    """The nominal scenario's switch table, as a live session of it would have at t = 0."""
+    from attlab import api
+    from sim_core.switches import table_rows
+
+    return table_rows(api.simulation(api.scenario_document(scenario_id).doc))
 
 
 @router.get("", response_model=list[ScenarioSummary])
@@ -40,5 +50,6 @@ def get_scenario(scenario_id: str) -> dict[str, Any]:
                 doc = read_document(e.path)
             except ScenarioError as err:
                 raise HTTPException(500, str(err)) from None
-            return {"id": e.id, "document": doc, "claims": doc.get("claims", []), "description": e.description}
+            return {"id": e.id, "document": doc, "claims": doc.get("claims", []), "description": e.description,
+                    "switches": _switches(e.id)}
     raise HTTPException(404, f"no bundled scenario {scenario_id!r}")
