@@ -248,7 +248,6 @@ def _cmd_serve(args) -> int:
     from web.app import create_lab_app
 
     kernel_cache.ensure()  # load or build the kernels here, before any worker process starts
-    kernel_cache.build_parts_in_background()  # a cold machine: the compiled loops, while the lab serves
     cfg = dict(data_dir=Path(args.data), dask_address=args.dask, max_attempts=args.max_attempts,
                cors_origins=args.cors_origin or [])
     try:
@@ -274,8 +273,13 @@ def _cmd_serve(args) -> int:
     # X-Forwarded-For is believed only from a proxy the operator names: otherwise any client
     # could claim another address (and pass the per-client session cap)
     proxies = ",".join(args.forwarded_allow_ips or [])
-    uvicorn.run(app, host=args.host, port=args.port, log_level=args.log_level,
-                proxy_headers=bool(proxies), forwarded_allow_ips=proxies or None)
+    builder = kernel_cache.build_parts_in_background()  # a cold machine: the compiled loops, while the lab serves
+    try:
+        uvicorn.run(app, host=args.host, port=args.port, log_level=args.log_level,
+                    proxy_headers=bool(proxies), forwarded_allow_ips=proxies or None)
+    finally:
+        if builder is not None and builder.poll() is None:
+            builder.terminate()  # a loop half-built is rebuilt by the next process that runs it
     return 0
 
 

@@ -31,3 +31,58 @@ def test_cold_cache_server_completes_twenty_concurrent_jobs(tmp_path):
         assert len(list(cache.glob("kernels/*/MANIFEST.json"))) == 1
     finally:
         srv.stop()
+
+
+def _builders(cache) -> list[int]:
+    """Processes building compiled loops into ``cache`` (kernel_cache.build_parts_in_background)."""
+    from pathlib import Path
+
+    out = []
+    for p in Path("/proc").iterdir():
+        if not p.name.isdigit():
+            continue
+        try:
+            cmd = (p / "cmdline").read_bytes()
+            env = (p / "environ").read_bytes()
+        except OSError:
+            continue
+        if b"compiled_loop.warm" in cmd and f"ATTLAB_CACHE_DIR={cache}".encode() in env.split(b"\0"):
+            out.append(int(p.name))
+    return out
+
+
+def test_a_stopped_server_stops_its_loop_builder_and_the_cache_stays_usable(tmp_path):
+    """On an empty cache the server builds the compiled loops in a background process; stopped
+    (Ctrl-C) while that runs, it ends the builder too, and the loop it left half-built is
+    built again by the next run that needs it."""
+    import json
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from tests.conftest import ROOT
+
+    env = {k: v for k, v in os.environ.items() if k not in ("ATTLAB_CACHE_DIR", "NUMBA_CACHE_DIR")}
+    cache = tmp_path / "cache"
+    srv = LabServer(tmp_path / "data", "--cache-dir", str(cache), env=env, start_timeout=300).start()
+    try:
+        pids = _builders(cache)
+        assert len(pids) == 1, pids  # building, the default scenario's loop first
+        srv.proc.send_signal(signal.SIGINT)  # the server only, as a terminal's Ctrl-C reaches uvicorn
+        srv.proc.wait(timeout=30)
+        end = time.monotonic() + 10
+        while time.monotonic() < end and _builders(cache):
+            time.sleep(0.1)
+        assert _builders(cache) == []
+    finally:
+        srv.stop()
+    r = subprocess.run([sys.executable, "-m", "attlab.cli", "run", "hu2017/case_c", "--json", "--cache-dir", str(cache)],
+                       cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+    summary = json.loads(r.stdout)
+    assert summary["status"] == "done" and summary["compiled"] is True
+    code = "from sim_core import kernel_cache as k; print(k.problem(), k.part_problem('wheeled_spacecraft'))"
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=dict(env, ATTLAB_CACHE_DIR=str(cache)),
+                         capture_output=True, text=True)
+    assert out.stdout.split() == ["None", "None"], out.stdout + out.stderr
