@@ -14,14 +14,21 @@ from types import ModuleType
 from typing import TYPE_CHECKING
 
 from sim_core import kernel_cache
-from sim_core.loops import Segment, quadrotor_attitude, rigid_spacecraft, wheeled_spacecraft
+from sim_core.loops import (
+    Segment,
+    fault_tolerant_spacecraft,
+    quadrotor_attitude,
+    rigid_spacecraft,
+    spacecraft_formation,
+    wheeled_spacecraft,
+)
 
 if TYPE_CHECKING:
     from sim_core.simulation import Simulation
 
 #: the compiled loops of each plant kind, in the order they are tried
 LOOPS: dict[str, tuple[ModuleType, ...]] = {}
-for _m in (rigid_spacecraft, wheeled_spacecraft, quadrotor_attitude):
+for _m in (rigid_spacecraft, wheeled_spacecraft, fault_tolerant_spacecraft, quadrotor_attitude, spacecraft_formation):
     LOOPS[_m.PLANT] = LOOPS.get(_m.PLANT, ()) + (_m,)
 
 

@@ -296,6 +296,12 @@ class Simulation:
             k_e -= 1
         return max(0, min(k_e, self.n_steps) - self.k)
 
+    def _metrics_in_loop(self, stream) -> bool:
+        """Whether the loop that runs the next segment samples the metrics itself (after the
+        events due now, which may hand the run to another loop)."""
+        self._apply_due_events()
+        return compiled_loop.metrics_in_loop(self, stream)
+
     def _compiled_segment(self, limit: int) -> int:
         """How many of the next ``limit`` steps may run compiled now (0: step in Python)."""
         if not self.compiled:
@@ -406,7 +412,8 @@ class Simulation:
             sig["disturbance_estimate_error"] = sig["lumped_disturbance"] - sig["disturbance_hat"]
         sig["disturbance"] = aux["disturbance"]
         if "q" in sig:
-            qref = self.ref["q"] if sig["q"].ndim == 2 else self.ref["q"][:, None, :]
+            # the reference against members first, then any agent and time axes
+            qref = self.ref["q"].reshape(self.ref["q"].shape[:1] + (1,) * (sig["q"].ndim - 2) + (4,))
             qe = quat_error(sig["q"], qref)
             sig["attitude_error"] = qe
             if only is None or "attitude_error_angle" in only:
@@ -524,7 +531,7 @@ class Simulation:
                 self.k += 1
                 self.t = self.k * self.h
             elif (m := self._compiled_segment(min(self.n_steps - self.k, self._record_block() * (
-                    keep_every if (can := compiled_loop.metrics_in_loop(self, stream)) else every)))) > 0:
+                    keep_every if (can := self._metrics_in_loop(stream)) else every)))) > 0:
                 in_loop = can
                 if in_loop:
                     steps, rec_aux = self._apply(compiled_loop.advance_with_metrics(self, m, keep_every, stream))

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from sim_core import compiled_loop
+from sim_core.loops import fault_tolerant_spacecraft, rigid_spacecraft
 from sim_core.scenario import apply_overrides
 from sim_core.simulation import Simulation
 from tests.helpers import assert_same_run, compiled_and_python
@@ -73,8 +74,9 @@ def test_timed_events_and_a_switch_out_of_coverage(peer):
     })
     sim = Simulation.from_document(doc, compiled=True)
     assert compiled_loop.not_covered(sim) is None
-    sim.step(400)  # 4 s: the fault is on now, so the rest must step in Python
-    assert compiled_loop.not_covered(sim) == "an enabled fault"
+    assert compiled_loop.loop_for(sim) is rigid_spacecraft
+    sim.step(400)  # 4 s: the fault is on now, so the rest runs the loop with faults
+    assert compiled_loop.loop_for(sim) is fault_tolerant_spacecraft
     sim, fast, slow = both(doc)
     assert_same(fast, slow)
     # the gain event changed the run (else the check above would be vacuous)
@@ -99,11 +101,11 @@ def test_live_stepping_in_segments_matches(peer):
         np.testing.assert_allclose(a[k], b[k], rtol=0, atol=TOL, err_msg=k)
 
 
-@pytest.mark.parametrize("sid, reason", [
-    ("hu2011/normal", "controller adaptive_integral_sliding_mode"),
-    ("dong2016/dff", "plant relative_pose"),
-    ("mehrabian2015/formation", "plant formation"),
+@pytest.mark.parametrize("sid, override, reason", [
+    ("mehrabian2015/single_sc", {"integrator.method": "solve_ivp"}, "integrator solve_ivp"),
+    ("mehrabian2015/formation", {"actuators.lag_time_constant": 0.1}, "an actuator lag"),
+    ("hu2011/normal", {"sensors": {"rate_gyro": {"noise_std": 0.001}}}, "a sensor model"),
 ])
-def test_uncovered_scenarios_say_why(scenario_doc, sid, reason):
-    sim = Simulation.from_document(scenario_doc(sid))
-    assert compiled_loop.not_covered(sim) == reason
+def test_uncovered_compositions_say_why(scenario_doc, sid, override, reason):
+    sim = Simulation.from_document(apply_overrides(scenario_doc(sid), override))
+    assert reason in compiled_loop.not_covered(sim).split("; ")

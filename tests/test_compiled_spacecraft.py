@@ -183,7 +183,7 @@ def test_live_stepping_in_segments_matches(scenario_doc):
 @pytest.mark.parametrize("override, reason", [
     ({"sensors": {"rate_gyro": {"noise_std": 0.001}}}, "a rate gyro"),
     ({"integrator.method": "solve_ivp"}, "integrator solve_ivp"),
-    ({"disturbance.terms": [{"kind": "step", "value": [0.01, 0, 0], "time": 1.0}]}, "a disturbance term step"),
+    ({"faults": [{"name": "f", "kind": "bias", "channels": [1], "value": 0.01}]}, "an enabled fault"),
 ])
 def test_uncovered_compositions_say_why(scenario_doc, override, reason):
     sim = Simulation.from_document(apply_overrides(scenario_doc("hu2017/case_c"), override))

@@ -110,7 +110,7 @@ def test_a_cold_run_builds_only_the_loop_it_runs(sealed_cache):
     """The peer run built the core and the rigid-spacecraft loop, not the other loops."""
     (d,) = _kernel_dirs(sealed_cache)
     assert _data_files(d, "rigid_spacecraft") and (d / "MANIFEST.rigid_spacecraft.json").exists()
-    for other in ("wheeled_spacecraft", "quadrotor_attitude"):
+    for other in ("wheeled_spacecraft", "fault_tolerant_spacecraft", "quadrotor_attitude", "spacecraft_formation"):
         assert not _data_files(d, other) and not (d / f"MANIFEST.{other}.json").exists()
     state = _sealed_state(sealed_cache)
     assert state[:2] == [None, None] and all("no manifest" in w for w in state[2:])
@@ -214,7 +214,9 @@ def test_every_bundled_plant_and_law_leaves_the_cache_sealed(sealed_cache, tmp_p
                                              "hu2017/noise", "hu2011/normal", "peers/basilisk_mrp_feedback")]
     for p in procs:
         assert _finish(p, "a bundled run")["summary"]["status"] in ("done", "diverged")
-    assert _sealed_state(home) == [None, None, None, None]
+    from sim_core.kernel_cache import PARTS
+
+    assert _sealed_state(home) == [None] * (1 + len(PARTS))  # the core and every loop
     assert (d / "MANIFEST.json").read_bytes() == before
 
 

@@ -101,10 +101,10 @@ def test_metrics_do_not_depend_on_what_is_kept(peer):
 
 
 def test_a_python_stepped_run_says_why(peer):
-    doc = apply_overrides(peer, {"faults": [{"name": "f", "kind": "loss_of_effectiveness", "channels": [0], "value": 0.5}]})
+    doc = apply_overrides(peer, {"sensors": {"rate_gyro": {"noise_std": 0.001}}})
     r = Simulation.from_document(doc, members=2, seed=2).run()
-    assert r.info["compiled"] is False and r.info["not_compiled"] == "an enabled fault"
-    assert r.summary()["compiled"] is False and r.summary()["not_compiled"] == "an enabled fault"
+    assert r.info["compiled"] is False and r.info["not_compiled"] == "a sensor model"
+    assert r.summary()["compiled"] is False and r.summary()["not_compiled"] == "a sensor model"
 
 
 def test_cli_keeps_what_it_is_asked_to(tmp_path):

@@ -10,7 +10,8 @@ On the delivered channel values ``τ`` (seed-002 eq. 23, seed-004 §2)::
 A fault is active while ``enabled`` and ``onset <= t < end``, with t the time at the start
 of the integration step (faults act at step boundaries, as live switches do). Several faults compose:
 effectiveness multiplies, biases add, and a stuck fault overrides both. The controller
-never sees any of it.
+never sees any of it. One member's faults are one kernel (:func:`faults_into`), which
+:meth:`FaultSet.apply` calls through a generalized ufunc and the compiled loops call directly.
 """
 
 from __future__ import annotations
@@ -20,7 +21,39 @@ from typing import Literal, Optional, Sequence, Union
 import numpy as np
 from pydantic import BaseModel, Field
 
+from sim_core.math.compiled import gufunc, kernel
 from sim_core.types import FiniteFloat, NonNegFloat
+
+#: fault kinds by the code :func:`faults_into` dispatches on
+KINDS: dict[str, int] = {"loss_of_effectiveness": 0, "bias": 1, "stuck": 2, "outage": 3}
+
+
+@kernel
+def faults_into(tau, kind, on, mask, value, out):
+    """One member's delivered channels ``τ_f = F(τ)`` into ``out``: the faults ``k`` with
+    ``on[k]``, in order, each on the channels where ``mask[k]`` is 1 (``kind``: codes of
+    :data:`KINDS`; ``mask``, ``value``: ``(faults, channels)``): effectiveness multiplies,
+    biases add, then stuck values (outage: zero) override both."""
+    n = out.shape[0]
+    for i in range(n):
+        out[i] = tau[i]
+    for k in range(kind.shape[0]):
+        if on[k] == 0.0 or kind[k] >= 2.0:
+            continue
+        for i in range(n):
+            if mask[k, i] != 0.0:
+                out[i] = out[i] * value[k, i] if kind[k] == 0.0 else out[i] + value[k, i]
+    for k in range(kind.shape[0]):
+        if on[k] == 0.0 or kind[k] < 2.0:
+            continue
+        for i in range(n):
+            if mask[k, i] != 0.0:
+                out[i] = 0.0 if kind[k] == 3.0 else value[k, i]
+
+
+@gufunc("(n),(f),(f),(f,n),(f,n)->(n)")
+def _faults(tau, kind, on, mask, value, out):
+    faults_into(tau, kind, on, mask, value, out)
 
 
 class FaultParams(BaseModel):
@@ -116,17 +149,24 @@ class FaultSet:
         return [k for k in range(len(self.names)) if self.enabled[k] and self.onset[k] <= t < self.end[k]]
 
     def apply(self, t: float, tau: np.ndarray) -> np.ndarray:
+        """The delivered channels ``τ_f`` of every member under the faults active at ``t``."""
         act = self.active(t)
         if not act:
             return tau
-        out = tau
-        for k in act:
-            m, v, kind = self.mask[k], self.value[k], self.kind[k]
-            if kind == "loss_of_effectiveness":
-                out = np.where(m, out * v, out)
-            elif kind == "bias":
-                out = out + np.where(m, v, 0.0)
-        for k in act:
-            if self.kind[k] in ("stuck", "outage"):
-                out = np.where(self.mask[k], 0.0 if self.kind[k] == "outage" else self.value[k], out)
-        return out
+        kind = np.array([KINDS[self.kind[k]] for k in act], dtype=float)
+        mask = np.stack([self.mask[k] for k in act], axis=-2).astype(float)   # (..., faults, channels)
+        value = np.stack([self.value[k] for k in act], axis=-2)
+        return _faults(tau, kind, np.ones(len(act)), mask, value)
+
+    def kernel_arrays(self, B: int) -> tuple[np.ndarray, ...]:
+        """Every fault for a compiled loop (:func:`faults_into`), whatever its state:
+        kind codes, enabled flags, onsets and ends ``(faults,)``, masks ``(faults, channels)``
+        and values ``(B, faults, channels)``, the channels flattened (a formation's agents
+        one after the other)."""
+        F, n = len(self.names), int(np.prod(self.shape))
+        kind = np.array([KINDS[k] for k in self.kind], dtype=float)
+        enabled = np.array(self.enabled, dtype=float)
+        onset, end = np.array(self.onset, dtype=float), np.array(self.end, dtype=float)
+        mask = np.array(self.mask, dtype=float).reshape(F, n)
+        value = np.ascontiguousarray(np.stack(self.value, axis=1).reshape(B, F, n)) if F else np.zeros((B, 0, n))
+        return kind, enabled, onset, end, mask, value

@@ -15,6 +15,10 @@ The thruster forces are ``u = Dᵀ v`` (actuators.allocation: transpose, as reco
 ~50× smaller). Eqs. (16)-(17) are missing from the extraction; the forms above are research
 §2.3-2.4's reconstruction (variant A). The law never sees the fault matrix E, the stuck
 values or the fault time (Remark 3): it reads only the measured attitude and rate.
+
+Each evaluation is one kernel per member (:func:`aismc_command_into`,
+:func:`aismc_rates_into`), which the batched methods call through generalized ufuncs and
+the compiled loop (:mod:`sim_core.loops.fault_tolerant_spacecraft`) calls directly.
 """
 
 from __future__ import annotations
@@ -25,9 +29,72 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.controllers._base import Controller
-from sim_core.math import cross, quat_error, sat_linear
+from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.functions import clip_scalar, cross3
+from sim_core.math.quaternion import quat_error_into
 from sim_core.registry import ComponentParams, register
 from sim_core.types import NonNegFloat, PosFloat
+
+
+@kernel
+def aismc_terms_into(q, w, q_ref, w_ref, z, KP, KI, lam, nD, S, qe):
+    """One member's sliding variable ``S`` (11) into ``S`` and the regressor norms
+    ``(‖Y1‖, ‖Y2‖)`` (15), returned (``qe``: 4 values of scratch)."""
+    quat_error_into(q, q_ref, qe)
+    q0 = qe[0]
+    we0, we1, we2 = w[0] - w_ref[0], w[1] - w_ref[1], w[2] - w_ref[2]
+    c0, c1, c2 = cross3(qe[1], qe[2], qe[3], we0, we1, we2)
+    qd0, qd1, qd2 = 0.5 * (q0 * we0 + c0), 0.5 * (q0 * we1 + c1), 0.5 * (q0 * we2 + c2)
+    S[0] = qd0 + KP * qe[1] + KI * z[0]
+    S[1] = qd1 + KP * qe[2] + KI * z[1]
+    S[2] = qd2 + KP * qe[3] + KI * z[2]
+    a = 0.0  # ‖q̈_r - λ S‖ with q̈_r = -K_P q̇ - K_I q
+    b = 0.0  # ‖q̇_r‖ with q̇_r = -K_P q - K_I z
+    qd = (qd0, qd1, qd2)
+    for i in range(3):
+        e = (-KP * qd[i] - KI * qe[i + 1]) - lam * S[i]
+        r = -KP * qe[i + 1] - KI * z[i]
+        a += e * e
+        b += r * r
+    n_qd = np.sqrt(qd0 * qd0 + qd1 * qd1 + qd2 * qd2)
+    y1a, y1b = np.sqrt(a), np.sqrt(b) * n_qd
+    c = 0.5 * (1.0 / max(abs(q0), 1e-6))  # ‖P‖/2 = 1/(2|q0|)
+    y2a, y2b, y2c = c * 1.0, c * nD, c * n_qd**2
+    return np.sqrt(y1a * y1a + y1b * y1b), np.sqrt(y2a * y2a + y2b * y2b + y2c * y2c)
+
+
+@kernel
+def aismc_command_into(q, w, q_ref, w_ref, z, alpha, KP, KI, K, lam, eps, nD, out, S, qe):
+    """One member's ``v = -[K S + (α̂1 ‖Y1‖ + α̂2 ‖Y2‖) sat(S/ε)]`` (16), (26) into ``out``."""
+    y1, y2 = aismc_terms_into(q, w, q_ref, w_ref, z, KP, KI, lam, nD, S, qe)
+    gain = alpha[0] * y1 + alpha[1] * y2
+    for i in range(3):
+        out[i] = -(K * S[i] + gain * clip_scalar((1.0 / eps) * S[i], 1.0))
+
+
+@kernel
+def aismc_rates_into(q, w, q_ref, w_ref, z, alpha, beta, KP, KI, lam, gamma, eta, nD, dz, dalpha, dbeta, S, qe):
+    """One member's state rates: ``ż = q``, ``α̂̇_i = γ_i ‖Y_i‖ ‖S‖ - β_i² α̂_i``,
+    ``β̇_i = -η_i β_i`` (17)."""
+    y1, y2 = aismc_terms_into(q, w, q_ref, w_ref, z, KP, KI, lam, nD, S, qe)
+    n_S = np.sqrt(S[0] * S[0] + S[1] * S[1] + S[2] * S[2])
+    for i in range(3):
+        dz[i] = qe[i + 1]
+    dalpha[0] = gamma[0] * y1 * n_S - beta[0] ** 2 * alpha[0]
+    dalpha[1] = gamma[1] * y2 * n_S - beta[1] ** 2 * alpha[1]
+    for i in range(2):
+        dbeta[i] = -eta[i] * beta[i]
+
+
+@gufunc("(n),(m),(n),(m),(m),(k),(),(),(),(),(),()->(m)")
+def _aismc_command(q, w, q_ref, w_ref, z, alpha, KP, KI, K, lam, eps, nD, out):
+    aismc_command_into(q, w, q_ref, w_ref, z, alpha, KP, KI, K, lam, eps, nD, out, np.empty(3), np.empty(4))
+
+
+@gufunc("(n),(m),(n),(m),(m),(k),(k),(),(),(),(k),(k),()->(m),(k),(k)")
+def _aismc_rates(q, w, q_ref, w_ref, z, alpha, beta, KP, KI, lam, gamma, eta, nD, dz, dalpha, dbeta):
+    aismc_rates_into(q, w, q_ref, w_ref, z, alpha, beta, KP, KI, lam, gamma, eta, nD, dz, dalpha, dbeta,
+                     np.empty(3), np.empty(4))
 
 
 class AISMCParams(ComponentParams):
@@ -41,10 +108,6 @@ class AISMCParams(ComponentParams):
     beta0: list[PosFloat] = Field(default=[1.0, 1.0], min_length=2, max_length=2)
     alpha0: list[NonNegFloat] = Field(default=[0.0, 0.0], min_length=2, max_length=2)
     eps: PosFloat = Field(default=0.01, description="boundary layer ε of sat(S/ε)")
-
-
-def _n(x):
-    return np.sqrt(np.sum(x * x, axis=-1))
 
 
 @register("controller")
@@ -66,41 +129,14 @@ class AdaptiveIntegralSlidingMode(Controller):
             self._nD = float(np.linalg.norm(D, 2)) if D is not None else 1.0
         return self._nD
 
-    def _terms(self, meas, ref, states):
-        # command() and derivative() of one evaluation share these terms; the memo holds the
-        # very objects it was computed from, so an identity match cannot be a recycled id
-        memo = getattr(self, "_memo", None)
-        if memo is not None and memo[0] is meas and memo[1] is states["z"]:
-            return memo[2]
-        out = self._compute_terms(meas, ref, states)
-        self._memo = (meas, states["z"], out)
-        return out
-
-    def _compute_terms(self, meas, ref, states):
-        qe = quat_error(meas["q"], ref["q"])
-        q0, q = qe[:, :1], qe[:, 1:]
-        w = meas["omega"] - ref["omega"]
-        qd = 0.5 * (q0 * w + cross(q, w))
-        KP, KI, lam = self.g("KP"), self.g("KI"), self.g("lam")
-        z = states["z"]
-        S = qd + KP * q + KI * z
-        qr_d = -KP * q - KI * z
-        qr_dd = -KP * qd - KI * q
-        nD = self._dnorm()
-        nP = 1.0 / np.maximum(np.abs(q0[:, 0]), 1e-6)
-        Y1 = np.stack([_n(qr_dd - lam * S), _n(qr_d) * _n(qd)], -1)
-        Y2 = 0.5 * nP[:, None] * np.stack([np.ones_like(nP), np.full_like(nP, nD), _n(qd) ** 2], -1)
-        return q, S, _n(Y1), _n(Y2)
-
     def command(self, t, meas, ref, states):
-        q, S, y1, y2 = self._terms(meas, ref, states)
-        a = states["alpha_hat"]
-        gain = (a[:, 0] * y1 + a[:, 1] * y2)[:, None]
-        return -(self.g("K") * S + gain * sat_linear(S, 1.0, 1.0 / self.g("eps")))
+        g = self.gains
+        return _aismc_command(meas["q"], meas["omega"], ref["q"], ref["omega"], states["z"], states["alpha_hat"],
+                              g["KP"], g["KI"], g["K"], g["lam"], g["eps"], self._dnorm())
 
     def derivative(self, t, meas, ref, states, applied):
-        q, S, y1, y2 = self._terms(meas, ref, states)
-        beta = states["beta"]
-        gamma, eta = self.gains["gamma"], self.gains["eta"]
-        adot = gamma * np.stack([y1, y2], -1) * _n(S)[:, None] - beta**2 * states["alpha_hat"]
-        return {"z": q, "alpha_hat": adot, "beta": -eta * beta}
+        g = self.gains
+        dz, dalpha, dbeta = _aismc_rates(meas["q"], meas["omega"], ref["q"], ref["omega"], states["z"],
+                                         states["alpha_hat"], states["beta"], g["KP"], g["KI"], g["lam"], g["gamma"],
+                                         g["eta"], self._dnorm())
+        return {"z": dz, "alpha_hat": dalpha, "beta": dbeta}

@@ -17,6 +17,10 @@ corrections to the printed laws (research §2.3, §6 A1-A2), each selectable:
 ``leader_sign: printed`` puts the printed "-Σ" in the leader's bracket (it diverges);
 ``coupling_form: printed`` lets Δ multiply the sum too (it breaks the Table I bounds).
 Per axis ``|u_r| <= α b_j + λ Σ_n a_jn`` in the corrected form.
+
+One member's formation is one kernel (:func:`distributed_sync_into`: the command and the
+filters' rates), which the batched methods call through a generalized ufunc and the compiled
+formation loop calls directly.
 """
 
 from __future__ import annotations
@@ -27,10 +31,71 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.controllers._base import Controller
-from sim_core.controllers._sync_errors import feedforward, pair_errors, station_errors
-from sim_core.math import E_bar_T, sat_linear
+from sim_core.controllers._sync_errors import feedforward_of, station_error_into
+from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.functions import clip_scalar, cross3
+from sim_core.math.quaternion import hamilton, quat_rotate_into
 from sim_core.registry import ComponentParams, register
 from sim_core.types import PosFloat, Vector3
+
+
+@kernel
+def distributed_sync_into(q, w, q_ref, w_ref, A, b, z, zp, J, alpha, lam, beta, slope, gamma, rate_feedback,
+                          printed_sign, printed_form, out, dz, dzp, dq, qjn, Om, v, c):
+    """One member's formation (``q`` (N, 4), ``ω`` (N, 3); filter states ``z`` (N, 3),
+    ``z_pair`` (N, N, 3), unused with ``rate_feedback``): every agent's command (37)/(40) into
+    ``out`` (N, 3) and the filters' rates (41) into ``dz``, ``dzp`` (``dq`` (4), ``qjn`` (4),
+    ``Om``, ``v``, ``c`` (3 each): scratch). Station and pair errors as ``_sync_errors``: never
+    canonicalised."""
+    N = q.shape[0]
+    for j in range(N):
+        station_error_into(q[j], q_ref, w_ref, dq, Om)  # δq_j, Ω_j; δω_j = ω_j - Ω_j   (19)-(21)
+        if not rate_feedback:  # ż_j = γ (δq̄_j - z_j); its Ē(δq_j)ᵀ ż_j into v
+            for k in range(3):
+                dz[j, k] = gamma * (dq[k + 1] - z[j, k])
+            c0, c1, c2 = cross3(dq[1], dq[2], dq[3], dz[j, 0], dz[j, 1], dz[j, 2])
+            v[0], v[1], v[2] = dq[0] * dz[j, 0] - c0, dq[0] * dz[j, 1] - c1, dq[0] * dz[j, 2] - c2
+        s0 = s1 = s2 = 0.0
+        for n in range(N):
+            # q_jn = q_n⁻¹ ⊗ q_j, ω_jn = ω_j - R̄(q_jn) ω_n   (25)-(26)
+            qjn[0], qjn[1], qjn[2], qjn[3] = hamilton(q[n, 0], -q[n, 1], -q[n, 2], -q[n, 3], q[j, 0], q[j, 1],
+                                                      q[j, 2], q[j, 3])
+            if rate_feedback:
+                qjn[1], qjn[2], qjn[3] = -qjn[1], -qjn[2], -qjn[3]
+                quat_rotate_into(qjn, w[n], c)
+                qjn[1], qjn[2], qjn[3] = -qjn[1], -qjn[2], -qjn[3]
+                a0 = qjn[1] + beta * ((w[j, 0] - Om[0]) + 0.5 * (w[j, 0] - c[0]))
+                a1 = qjn[2] + beta * ((w[j, 1] - Om[1]) + 0.5 * (w[j, 1] - c[1]))
+                a2 = qjn[3] + beta * ((w[j, 2] - Om[2]) + 0.5 * (w[j, 2] - c[2]))
+            else:  # ż_jn = γ (q̄_jn - z_jn)
+                for k in range(3):
+                    dzp[j, n, k] = gamma * (qjn[k + 1] - zp[j, n, k])
+                c0, c1, c2 = cross3(qjn[1], qjn[2], qjn[3], dzp[j, n, 0], dzp[j, n, 1], dzp[j, n, 2])
+                a0 = qjn[1] + beta * (v[0] + (qjn[0] * dzp[j, n, 0] - c0))
+                a1 = qjn[2] + beta * (v[1] + (qjn[0] * dzp[j, n, 1] - c1))
+                a2 = qjn[3] + beta * (v[2] + (qjn[0] * dzp[j, n, 2] - c2))
+            la = lam * A[j, n]
+            s0 += la * clip_scalar(slope * a0, 1.0)
+            s1 += la * clip_scalar(slope * a1, 1.0)
+            s2 += la * clip_scalar(slope * a2, 1.0)
+        sign = -1.0 if printed_sign and b[j] > 0 else 1.0
+        f0, f1, f2 = feedforward_of(J[j], Om)  # + Ω_j × J_j Ω_j
+        if printed_form:
+            out[j, 0] = -alpha * (b[j] * dq[1] + sign * s0) + f0
+            out[j, 1] = -alpha * (b[j] * dq[2] + sign * s1) + f1
+            out[j, 2] = -alpha * (b[j] * dq[3] + sign * s2) + f2
+        else:
+            out[j, 0] = -alpha * b[j] * dq[1] - sign * s0 + f0
+            out[j, 1] = -alpha * b[j] * dq[2] - sign * s1 + f1
+            out[j, 2] = -alpha * b[j] * dq[3] - sign * s2 + f2
+
+
+@gufunc("(a,n),(a,m),(n),(m),(a,a),(a),(a,m),(a,a,m),(a,m,m),(),(),(),(),(),(),(),()->(a,m),(a,m),(a,a,m)")
+def _distributed_sync(q, w, q_ref, w_ref, A, b, z, zp, J, alpha, lam, beta, slope, gamma, rate_feedback, printed_sign,
+                      printed_form, out, dz, dzp):
+    distributed_sync_into(q, w, q_ref, w_ref, A, b, z, zp, J, alpha, lam, beta, slope, gamma, rate_feedback != 0.0,
+                          printed_sign != 0.0, printed_form != 0.0, out, dz, dzp, np.empty(4), np.empty(4), np.empty(3),
+                          np.empty(3), np.empty(3))
 
 
 class DistributedSyncParams(ComponentParams):
@@ -64,38 +129,22 @@ class DistributedSync(Controller):
         return {"z": np.broadcast_to(z0[:, None, :], (B, n, 3)).copy(),
                 "z_pair": np.broadcast_to(z0[:, None, None, :], (B, n, n, 3)).copy()}
 
-    def _errors(self, meas, ref):
-        q, w = meas["q"], meas["omega"]
-        dq, Om, dw = station_errors(q, w, ref["q"][:, None, :], ref["omega"][:, None, :])
-        q_jn, w_jn = pair_errors(q, w)
-        return dq, Om, dw, q_jn, w_jn
-
-    def _zdots(self, dq, q_jn, states):
-        g = self.gains["gamma"][:, None, None]
-        return g * (dq[..., 1:] - states["z"]), g[..., None] * (q_jn[..., 1:] - states["z_pair"])
+    def _evaluate(self, meas, ref, states):
+        """The command and the filters' rates of every member (:func:`distributed_sync_into`)."""
+        B, n = self.plant.adjacency.shape[:2]
+        g = self.gains
+        z = states["z"] if not self.rate_feedback else np.zeros((B, n, 3))
+        zp = states["z_pair"] if not self.rate_feedback else np.zeros((B, n, n, 3))
+        return _distributed_sync(meas["q"], meas["omega"], ref["q"], ref["omega"], self.plant.adjacency,
+                                 self.plant.reference_gain, z, zp, self.plant.J, g["alpha"], g["lam"], g["beta"],
+                                 g["slope"], g["gamma"], float(self.rate_feedback),
+                                 float(self.leader_sign == "printed"), float(self.coupling_form == "printed"))
 
     def command(self, t, meas, ref, states):
-        dq, Om, dw, q_jn, w_jn = self._errors(meas, ref)
-        G = lambda k: self.gains[k][:, None, None]  # noqa: E731
-        a, lam, beta, s = G("alpha"), G("lam"), G("beta"), G("slope")
-        if self.rate_feedback:
-            arg = q_jn[..., 1:] + beta[..., None] * (dw[:, :, None, :] + 0.5 * w_jn)
-        else:
-            zd, zd_pair = self._zdots(dq, q_jn, states)
-            arg = q_jn[..., 1:] + beta[..., None] * (E_bar_T(dq, zd)[:, :, None, :] + E_bar_T(q_jn, zd_pair))
-        A = self.plant.adjacency[..., None]  # (B, N, N, 1)
-        coupling = np.sum(lam[..., None] * A * sat_linear(arg, 1.0, s[..., None]), axis=2)  # (B, N, 3)
-        b = self.plant.reference_gain[..., None]
-        sign = np.where(b > 0, -1.0, 1.0) if self.leader_sign == "printed" else 1.0
-        if self.coupling_form == "printed":
-            u = -a * (b * dq[..., 1:] + sign * coupling)
-        else:
-            u = -a * b * dq[..., 1:] - sign * coupling
-        return u + feedforward(self.plant.J, Om)
+        return self._evaluate(meas, ref, states)[0]
 
     def derivative(self, t, meas, ref, states, applied):
         if self.rate_feedback:
             return {}
-        dq, _, _, q_jn, _ = self._errors(meas, ref)
-        zd, zd_pair = self._zdots(dq, q_jn, states)
-        return {"z": zd, "z_pair": zd_pair}
+        _, dz, dzp = self._evaluate(meas, ref, states)
+        return {"z": dz, "z_pair": dzp}

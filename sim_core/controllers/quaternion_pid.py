@@ -12,9 +12,25 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.controllers._base import Controller
-from sim_core.math import quat_error
+from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.quaternion import quat_error_into
 from sim_core.registry import ComponentParams, register
 from sim_core.types import NonNegFloat
+
+
+@kernel
+def quaternion_pid_into(q, w, q_ref, w_ref, z, kp, ki, kd, out, dz, q_e):
+    """One member's ``v = -(k_p q_e,v + k_i z + k_d (ω - ω_r))`` into ``out`` and its
+    integrator's rate ``ż = q_e,v`` into ``dz`` (``q_e``: 4 values of scratch)."""
+    quat_error_into(q, q_ref, q_e)
+    for i in range(3):
+        out[i] = -(kp * q_e[i + 1] + ki * z[i] + kd * (w[i] - w_ref[i]))
+        dz[i] = q_e[i + 1]
+
+
+@gufunc("(n),(m),(n),(m),(m),(),(),()->(m),(m)")
+def _quaternion_pid(q, w, q_ref, w_ref, z, kp, ki, kd, out, dz):
+    quaternion_pid_into(q, w, q_ref, w_ref, z, kp, ki, kd, out, dz, np.empty(4))
 
 
 class QuaternionPIDParams(ComponentParams):
@@ -36,9 +52,12 @@ class QuaternionPID(Controller):
     def initial_state(self, meas):
         return {"z": np.zeros((len(self.gains["kp"]), 3))}
 
+    def _evaluate(self, meas, ref, states):
+        g = self.gains
+        return _quaternion_pid(meas["q"], meas["omega"], ref["q"], ref["omega"], states["z"], g["kp"], g["ki"], g["kd"])
+
     def command(self, t, meas, ref, states):
-        qv = quat_error(meas["q"], ref["q"])[:, 1:]
-        return -(self.g("kp") * qv + self.g("ki") * states["z"] + self.g("kd") * (meas["omega"] - ref["omega"]))
+        return self._evaluate(meas, ref, states)[0]
 
     def derivative(self, t, meas, ref, states, applied):
-        return {"z": quat_error(meas["q"], ref["q"])[:, 1:]}
+        return {"z": self._evaluate(meas, ref, states)[1]}

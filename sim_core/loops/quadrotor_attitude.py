@@ -25,8 +25,6 @@ time-varying disturbance term, another integrator.
 
 from __future__ import annotations
 
-import os
-from concurrent.futures import ThreadPoolExecutor
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -50,6 +48,7 @@ from sim_core.plants.quadrotor_attitude import (
 )
 from sim_core.loops import Segment
 from sim_core.loops.divergence import first_out_of_range
+from sim_core.loops.member_split import run_split
 
 if TYPE_CHECKING:
     from sim_core.simulation import Simulation
@@ -149,7 +148,7 @@ def _run(sim: "Simulation", n: int, inputs: tuple, shared: tuple) -> dict:
            "rec_x": np.empty((B, R, sim.x.shape[1])), "rec_u": np.empty((B, R, 3))}
     per_member = (out["x"], *inputs, out["frozen"], out["u_held"], out["rec_x"], out["rec_u"], out["div_step"],
                   out["div_col"])
-    _run_split(B, n, per_member, (n, *shared))
+    run_split(_segment, B, B * n >= _SPLIT_WORK, per_member, (n, *shared))
     return out
 
 
@@ -171,36 +170,6 @@ def recorded_aux(sim: "Simulation", X: np.ndarray, U: np.ndarray, d: np.ndarray)
     demand = sim.chain.channels(U)
     return {"truth": truth, "meas": meas, "est": est, "command": U, "delivered": demand, "before_faults": demand,
             "u_plant": sim.chain.to_plant(demand), "disturbance": d_rec, "controller_states": ctrl_s[sim.active]}
-
-
-def _run_split(B: int, n: int, per_member: tuple, shared: tuple) -> None:
-    """The segment over member ranges, one per core, in threads (the kernel releases the
-    GIL; members are independent, so the ranges' results are those of one call)."""
-    parts = min(_threads(), B) if B * n >= _SPLIT_WORK else 1
-    cuts = np.linspace(0, B, parts + 1).astype(int)
-    views = [[a[lo:hi] for a in per_member] for lo, hi in zip(cuts[:-1], cuts[1:])]
-    if parts == 1:
-        _segment(*views[0], *shared)
-        return
-    futures = [_pool().submit(_segment, *v, *shared) for v in views]
-    for f in futures:
-        f.result()
-
-
-_POOL: list[ThreadPoolExecutor] = []
-
-
-def _threads() -> int:
-    try:
-        return max(1, min(8, len(os.sched_getaffinity(0))))
-    except AttributeError:  # not Linux
-        return max(1, min(8, os.cpu_count() or 1))
-
-
-def _pool() -> ThreadPoolExecutor:
-    if not _POOL:
-        _POOL.append(ThreadPoolExecutor(max_workers=_threads(), thread_name_prefix="attlab-quadrotor"))
-    return _POOL[0]
 
 
 def _segment(x, gains, ref, Jd, d, obs_par, frozen, u_held, rec_x, rec_u, div_step, div_col,

@@ -27,8 +27,6 @@ registers.
 
 from __future__ import annotations
 
-import os
-from concurrent.futures import ThreadPoolExecutor
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -41,6 +39,7 @@ from sim_core.math.quaternion import quat_angle_of, quat_error_into, quat_normal
 from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
 from sim_core.loops import Segment
 from sim_core.loops.divergence import first_out_of_range
+from sim_core.loops.member_split import run_split
 from sim_core.streaming_metrics import N_ACC, N_PAR, MetricStream, metric_sample
 
 if TYPE_CHECKING:
@@ -150,41 +149,10 @@ def _advance(sim: "Simulation", n: int, rec_every: int, stream: MetricStream | N
                   rec_x, rec_u, div_step, div_col, acc)
     shared = (n, sim.k, sim.ctrl_every or 0, LAWS[law.kind], A, lim, D, n_ch, sim.h, float(sim.limit), rec_every,
               m_every, kinds, pars, m_sig, m_mode, m_comp)
-    _run_split(B, per_member, shared)
+    run_split(_segment, B, B >= _SPLIT_MEMBERS, per_member, shared)
     diverged = [(int(b), int(div_col[b]), float((div_step[b] + 1) * sim.h)) for b in np.flatnonzero(div_step >= 0)]
     return Segment(n, x, frozen, {"u_cmd": u_held}, diverged,
                    rec_steps if rec_every else None, recorded_aux(sim, rec_x, rec_u) if rec_every else None)
-
-
-def _run_split(B: int, per_member: tuple, shared: tuple) -> None:
-    """The segment over member ranges, one per core, in threads (the kernel releases the
-    GIL; members are independent, so the ranges' results are those of one call)."""
-    parts = _threads() if B >= _SPLIT_MEMBERS else 1
-    cuts = np.linspace(0, B, parts + 1).astype(int)
-    views = [[a[lo:hi] for a in per_member] for lo, hi in zip(cuts[:-1], cuts[1:])]
-    if parts == 1:
-        _segment(*views[0], *shared)
-        return
-    futures = [_pool().submit(_segment, *v, *shared) for v in views]
-    for f in futures:
-        f.result()
-
-
-_POOL: ThreadPoolExecutor | None = None
-
-
-def _threads() -> int:
-    try:
-        return max(1, min(8, len(os.sched_getaffinity(0))))
-    except AttributeError:  # not Linux
-        return max(1, min(8, os.cpu_count() or 1))
-
-
-def _pool() -> ThreadPoolExecutor:
-    global _POOL
-    if _POOL is None:
-        _POOL = ThreadPoolExecutor(max_workers=_threads(), thread_name_prefix="attlab-loop")
-    return _POOL
 
 
 def recorded_aux(sim: "Simulation", X: np.ndarray, U: np.ndarray) -> dict:

@@ -22,7 +22,7 @@ Covered: rigid spacecraft with reaction wheels (any axes, with or without fricti
 in :data:`LAWS` without states (their ``kernel_gains`` name the gains in kernel order); an
 observer in :data:`OBSERVERS` (on or switched off) or none; attitude noise (either model,
 any period, on or off); allocation, saturation, lag and distribution; a disturbance of
-``constant`` and ``sinusoid`` terms (on or off); RK4. Not covered (the Python loop runs it,
+terms with a kernel (``constant``, ``sinusoid``, ``step``, ``ramp``; on or off); RK4. Not covered (the Python loop runs it,
 through the same kernels, and :func:`not_covered` says why): an enabled fault, a rate gyro,
 laws with states, other observers or disturbance terms, other integrators.
 """
@@ -37,7 +37,7 @@ from sim_core.controllers.finite_time_output_feedback import finite_time_output_
 from sim_core.controllers.mrp_feedback import mrp_feedback_into
 from sim_core.controllers.quaternion_pd import quaternion_pd_into
 from sim_core.controllers.ref23_standin import ref23_standin_into
-from sim_core.disturbances.time_functions import sinusoid_into
+from sim_core.disturbances.time_functions import disturbance_into
 from sim_core.math.compiled import kernel
 from sim_core.math.functions import clip_scalar, matvec_into
 from sim_core.math.quaternion import quat_error_into, quat_normalize_into
@@ -60,8 +60,6 @@ OBSERVERS: dict[str, tuple[int, tuple[str, ...]]] = {
     "finite_time_velocity": (1, ("q_hat", "omega_hat")),
     "ref23_standin_observer": (2, ("x1_hat", "x2_hat")),
 }
-#: disturbance terms with a kernel: kind -> (index, parameter attributes in kernel order)
-TERMS: dict[str, tuple[int, tuple[str, ...]]] = {"constant": (0, ("value",)), "sinusoid": (1, ("a", "w", "phi"))}
 
 
 def not_covered(sim: "Simulation") -> str | None:
@@ -89,9 +87,8 @@ def not_covered(sim: "Simulation") -> str | None:
         return "an enabled fault"
     if sim.disturbance.size != 3:
         return "a disturbance that is not a body torque"
-    for term in sim.disturbance.terms:
-        if term.kind not in TERMS:
-            return f"a disturbance term {term.kind}"
+    if sim.disturbance.kernel_terms() is None:
+        return "a disturbance term without a kernel"
     if list(sim.layout.slices) != _blocks(sim):
         return "state blocks beyond the plant, lag and observer"
     return None
@@ -132,19 +129,6 @@ def _noise_draws(sim: "Simulation", n: int) -> tuple[np.ndarray, np.ndarray, dic
     return np.ascontiguousarray(np.stack(draws)), idx, {"noise_q": draws[-1]}, {"q": last}
 
 
-def _disturbance(sim: "Simulation") -> tuple[np.ndarray, np.ndarray]:
-    """The disturbance terms as kernel codes ``(n_terms,)`` and parameters ``(n_terms, 3, B, 3)``."""
-    terms = sim.disturbance.terms if sim.disturbance.enabled else []
-    kinds = np.zeros(len(terms), dtype=np.int64)
-    params = np.zeros((len(terms), 3, sim.B, 3))
-    for i, term in enumerate(terms):
-        code, names = TERMS[term.kind]
-        kinds[i] = code
-        for j, name in enumerate(names):
-            params[i, j] = getattr(term, name)
-    return kinds, params
-
-
 def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
     indices and their stage-1 signals (:func:`recorded_aux`)."""
@@ -165,7 +149,7 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     noise = sim.att_noise
     noise_model = 0 if noise is None or not noise.enabled or noise.beta == 0.0 else (2 if noise.model == "rotation" else 1)
     noise_u, noise_idx, held_noise, counters = _noise_draws(sim, n)
-    d_kind, d_par = _disturbance(sim)
+    d_kind, d_par, d_time = sim.disturbance.kernel_terms()
     held = sim._held["u_cmd"]
     u_held = np.zeros((B, 3)) if held is None else np.array(held, dtype=float, order="C")
     rec_steps = np.arange(sim.k, sim.k + n)
@@ -184,7 +168,7 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
         x, n, sim.k, sim.ctrl_every or 0, LAWS[law.kind], law_h, gains, sim.ref["q"], sim.ref["omega"],
         obs_kind, int(sim.observer_on), obs_gains, o_lag, o_obs, noise_model, float(noise.beta if noise else 0.0),
         noise_u, noise_idx, A, lim, D, n_ch, float(chain.T), plant.G, plant.Jw, plant.friction_params,
-        plant.J, plant.J_inv, d_kind, d_par, sim.h, float(sim.limit), frozen, u_held,
+        plant.J, plant.J_inv, d_kind, d_par, d_time, sim.h, float(sim.limit), frozen, u_held,
         sim.record_every if record else 0, rec_x, rec_u, rec_q, rec_d, div_step, div_col,
     )
     # as Python: a member diverges at t + h of the step that starts at t = k h
@@ -217,7 +201,7 @@ def recorded_aux(sim: "Simulation", X: np.ndarray, U: np.ndarray, Qm: np.ndarray
 
 def _segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w_ref, obs, obs_on, obs_gains, o_lag, o_obs,
              noise_model, beta, noise_u, noise_idx, A, lim, D, n_ch, T, G, Jw, friction, J, J_inv, d_kind, d_par,
-             h, limit, frozen, u_held, rec_every, rec_x, rec_u, rec_q, rec_d, div_step, div_col) -> None:
+             d_time, h, limit, frozen, u_held, rec_every, rec_x, rec_u, rec_q, rec_d, div_step, div_col) -> None:
     """Call :func:`wheeled_spacecraft_segment` with its one signature: C-contiguous float64
     arrays (``x``, ``u_held`` and the recordings are written in place and made so by the
     caller), boolean ``frozen``, int64 index arrays, Python ints and floats (see
@@ -227,7 +211,7 @@ def _segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w_ref, obs, obs_on,
     wheeled_spacecraft_segment(
         x, int(n), int(k0), int(ctrl_every), int(law), int(law_h), f(gains), f(q_ref), f(w_ref), int(obs), int(obs_on),
         f(obs_gains), int(o_lag), int(o_obs), int(noise_model), float(beta), f(noise_u), i64(noise_idx), f(A), f(lim),
-        f(D), int(n_ch), float(T), f(G), f(Jw), f(friction), f(J), f(J_inv), i64(d_kind), f(d_par), float(h),
+        f(D), int(n_ch), float(T), f(G), f(Jw), f(friction), f(J), f(J_inv), i64(d_kind), f(d_par), f(d_time), float(h),
         float(limit), frozen, u_held, int(rec_every), rec_x, rec_u, rec_q, rec_d, div_step, div_col)
 
 
@@ -238,7 +222,7 @@ def warm() -> None:
     e3 = np.eye(3)[None]
     _segment(x, 1, 0, 0, 2, 1, np.ones((1, 3)), x[:, :4], np.zeros((1, 3)), 1, 1, np.ones((1, 5)), 10, 13, 1, 0.01,
              np.full((1, 1, 4), 0.5), np.zeros(1), np.eye(3), np.ones(3), np.zeros((0, 0)), 3, 0.05, np.eye(3),
-             np.ones((1, 3)), np.ones((1, 4)), e3, e3, np.ones(1), np.zeros((1, 3, 1, 3)), 0.01, 1e6,
+             np.ones((1, 3)), np.ones((1, 4)), e3, e3, np.ones(1, dtype=np.int64), np.zeros((1, 3, 1, 3)), np.zeros((1, 2)), 0.01, 1e6,
              np.zeros(1, dtype=bool), np.zeros((1, 3)), 1, np.empty((1, 1, 20)), np.empty((1, 1, 3)),
              np.empty((1, 1, 4)), np.empty((1, 1, 3)), np.full(1, -1, dtype=np.int64), np.zeros(1, dtype=np.int64))
 
@@ -284,7 +268,7 @@ def _derivative(X, K, qm, u, t, cfg, P, S):
     q, w, Om, lag, ob1, ob2 = X
     dq, dw, dOm, dlag, dob1, dob2 = K
     noise_model, beta, obs, law, law_h, n_ch, T, b = cfg
-    A, lim, D, G, Jw, fr, J, J_inv, d_kind, d_par, og, g, qr, wr = P
+    A, lim, D, G, Jw, fr, J, J_inv, d_kind, d_par, d_time, og, g, qr, wr = P
     w_est, inj, zero3, dem, tau, u_p, d, tb, h_w, qt, v3, V, Ms, LU = S
     for i in range(n_ch):
         if A.shape[0] > 0:
@@ -301,16 +285,7 @@ def _derivative(X, K, qm, u, t, cfg, P, S):
     else:
         for i in range(n_ch):
             u_p[i] = tau[i]
-    for i in range(3):  # Disturbance.__call__: 0 + Σ terms
-        d[i] = 0.0
-    for k in range(d_kind.shape[0]):
-        if d_kind[k] == 0:
-            for i in range(3):
-                d[i] = d[i] + d_par[k, 0, b, i]
-        else:
-            sinusoid_into(d_par[k, 0, b], d_par[k, 1, b], d_par[k, 2, b], t, v3)
-            for i in range(3):
-                d[i] = d[i] + v3[i]
+    disturbance_into(d_kind, d_par, d_time, b, t, d, v3)
     wheeled_body_derivative_into(q, w, Om, u_p, d, G, Jw, fr, J, J_inv, dq, dw, dOm, h_w, v3)
     if T > 0.0:
         for i in range(n_ch):
@@ -336,7 +311,7 @@ def _stage(X, K, t, cmd, nu, us, w_c, inj_c, qm, cfg, P, S):
     command when ``cmd`` (into ``us``), the derivative into ``K``."""
     q, w, Om, lag, ob1, ob2 = X
     noise_model, beta, obs, law, law_h, n_ch, T, b = cfg
-    A, lim, D, G, Jw, fr, J, J_inv, d_kind, d_par, og, g, qr, wr = P
+    A, lim, D, G, Jw, fr, J, J_inv, d_kind, d_par, d_time, og, g, qr, wr = P
     w_est, inj, zero3, dem, tau, u_p, d, tb, h_w, qt, v3, V, Ms, LU = S
     _measure_estimate(q, ob1, ob2, nu, noise_model, beta, obs, og, qm, w_est, inj, qt, v3, Ms[0], LU)
     if cmd:
@@ -348,8 +323,8 @@ def _stage(X, K, t, cmd, nu, us, w_c, inj_c, qm, cfg, P, S):
 @kernel
 def wheeled_spacecraft_segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w_ref, obs, obs_on, obs_gains, o_lag,
                                o_obs, noise_model, beta, noise_u, noise_idx, A, lim, D, n_ch, T, G, Jw, friction, J,
-                               J_inv, d_kind, d_par, h, limit, frozen, u_held, rec_every, rec_x, rec_u, rec_q, rec_d,
-                               div_step, div_col):
+                               J_inv, d_kind, d_par, d_time, h, limit, frozen, u_held, rec_every, rec_x, rec_u, rec_q,
+                               rec_d, div_step, div_col):
     """``n`` RK4 steps from step ``k0`` for every member of ``x`` (B, n_x), in place. Views
     are taken outside the step loop: a slice in the loop costs more than the step's math."""
     B, NX = x.shape[0], x.shape[1]
@@ -378,7 +353,8 @@ def wheeled_spacecraft_segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w
     for b in range(B):
         xb = x[b]
         cfg = (noise_model, beta, obs, law, law_h, n_ch, T, b)
-        P = (A, lim, D, G, Jw[b], friction[b], J[b], J_inv[b], d_kind, d_par, obs_gains[b], gains[b], q_ref[b], w_ref[b])
+        P = (A, lim, D, G, Jw[b], friction[b], J[b], J_inv[b], d_kind, d_par, d_time, obs_gains[b], gains[b], q_ref[b],
+             w_ref[b])
         us = u_held[b] if sampled else u
         r = 0
         for j in range(n):

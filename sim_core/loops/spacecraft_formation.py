@@ -1,0 +1,331 @@
+"""The compiled closed loop of a formation of rigid spacecraft on a communication graph (the
+Mehrabian & Khorasani 2015 compositions, seed-003): a segment of steps, for every member
+(every formation of the batch), in machine code.
+
+Per member, RK4 stage and step it does what :meth:`Simulation._deriv` does, with the same
+kernels::
+
+    u     = law(q_1..N, ω_1..N, q*, ω*, A, b, law states; gains)   per stage, or held (sampled mode)
+    c     = sat(A_c u_j),  τ_f = F(c, t_k),  u_p,j = D τ_f,j          per agent, faults at the step's start
+    ẋ     = [q̇_j, ω̇_j](u_p,j + d(t)) for every agent (seed-003 eqs. 1-2),  the active law's state rates
+    x⁺    = RK4(x, h), q_j⁺ ← unit, divergence check (the member freezes, as in Python)
+
+The graph (adjacency ``A`` and reference access ``b``) is read from the plant at the start of
+every segment, so a link switched live acts from the next step, as in Python. At every
+recording step the loop writes the state, the stage-1 command, the delivered channels and the
+disturbance; :func:`recorded_aux` rebuilds the other stage-1 signals from them with the
+components' batched functions.
+
+Covered: the formation plant; the active law one of :data:`LAWS` (with its states; an
+inactive law's states stay where they are, as in Python); allocation, saturation and
+distribution per agent; any faults (on or off, per agent or all); a body-torque disturbance
+of terms with a kernel, the same on every agent; RK4. Not covered (the Python loop runs it,
+through the same kernels, and :func:`not_covered` says why): an observer, a sensor model, an
+actuator lag, another integrator.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from sim_core.actuators.faults import faults_into
+from sim_core.controllers.consensus_pd import consensus_pd_into
+from sim_core.controllers.distributed_sync import distributed_sync_into
+from sim_core.controllers.tayebi_standin import abdessameud_tayebi_into
+from sim_core.disturbances.time_functions import disturbance_into
+from sim_core.math.compiled import kernel
+from sim_core.math.functions import clip_scalar
+from sim_core.math.quaternion import quat_normalize_into
+from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
+from sim_core.loops import Segment
+from sim_core.loops.divergence import first_out_of_range
+from sim_core.loops.member_split import run_split
+
+if TYPE_CHECKING:
+    from sim_core.simulation import Simulation
+
+#: the plant kind this loop integrates
+PLANT = "formation"
+#: laws with a kernel: kind -> (code, gains in kernel order, state blocks in kernel order)
+LAWS: dict[str, tuple[int, tuple[str, ...], tuple[str, ...]]] = {
+    "consensus_pd": (0, ("kp", "kd", "kw"), ()),
+    "distributed_sync": (1, ("alpha", "lam", "beta", "slope", "gamma"), ("z", "z_pair")),
+    "abdessameud_tayebi_standin": (2, ("kp", "k", "kd", "Gamma"), ("Q_p",)),
+}
+CONSENSUS, SYNC, TAYEBI = 0, 1, 2
+#: member-steps below which a segment runs in the calling thread only
+_SPLIT_WORK = 1024
+
+
+def not_covered(sim: "Simulation") -> str | None:
+    """Why ``sim`` in its current switch state cannot run compiled (None: it can)."""
+    if sim.method != "rk4":
+        return f"integrator {sim.method}"
+    law = sim.controllers[sim.active]
+    if law.kind not in LAWS:
+        return f"controller {law.kind}"
+    if sim.observer is not None:
+        return "an observer"
+    if sim.att_noise is not None or sim.gyro is not None:
+        return "a sensor model"
+    if sim.chain.T > 0:
+        return "an actuator lag"
+    if sim.disturbance.size != 3:
+        return "a disturbance that is not a body torque"
+    if sim.disturbance.kernel_terms() is None:
+        return "a disturbance term without a kernel"
+    return None
+
+
+def _law(sim: "Simulation") -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
+    """The active law's code, gains ``(B, G)``, option flags and where its state blocks start
+    (-1: absent)."""
+    law = sim.controllers[sim.active]
+    code, names, blocks = LAWS[law.kind]
+    gains = np.ascontiguousarray(np.stack([law.gains[g] for g in names], axis=1))
+    flags = np.zeros(3, dtype=np.int64)
+    if code == SYNC:
+        flags[:] = (law.rate_feedback, law.leader_sign == "printed", law.coupling_form == "printed")
+    at = [sim.layout.slices[f"controller.{sim.active}.{k}"].start for k in blocks
+          if f"controller.{sim.active}.{k}" in sim.layout.slices]
+    return code, gains, flags, np.array(at + [-1] * (2 - len(at)), dtype=np.int64)
+
+
+def advance(sim: "Simulation", n: int, record: bool) -> Segment:
+    """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
+    indices and their stage-1 signals (:func:`recorded_aux`)."""
+    B, plant, chain = sim.B, sim.plant, sim.chain
+    n_ch = chain.channel_shape[-1]
+    A = chain.A if chain.A is not None else np.zeros((0, 0))
+    D = chain.D if chain.D is not None else np.zeros((0, 0))
+    lim = np.broadcast_to(chain.limit, (n_ch,)).astype(float) if chain.limit is not None else np.zeros(0)
+    f_kind, f_on, f_onset, f_end, f_mask, f_value = chain.faults.kernel_arrays(B)
+    d_kind, d_par, d_time = sim.disturbance.kernel_terms()
+    code, gains, flags, c_at = _law(sim)
+    inputs = (gains, sim.ref["q"], sim.ref["omega"], plant.J, plant.J_inv, plant.adjacency, plant.reference_gain,
+              f_value)
+    shared = (sim.k, sim.ctrl_every or 0, code, flags, c_at, A, lim, D, n_ch, f_kind, f_on, f_onset, f_end, f_mask,
+              d_kind, d_par, d_time, sim.h, float(sim.limit), sim.record_every if record else 0)
+    run = _run(sim, n, inputs, shared)
+    if run["frozen"].all() and run["div_step"].max() + 1 < sim.k + n:
+        # the last running member diverged before the segment's end: the run loop stops
+        # stepping there, so the segment ends there too; a rerun of that many steps is exact
+        n = int(run["div_step"].max()) + 1 - sim.k
+        run = _run(sim, n, inputs, shared)
+    div_step, div_col = run["div_step"], run["div_col"]
+    # as Python: a member diverges at t + h of the step that starts at t = k h
+    diverged = [(int(b), int(div_col[b]), float(div_step[b] * sim.h + sim.h)) for b in np.flatnonzero(div_step >= 0)]
+    if not record:
+        return Segment(n, run["x"], run["frozen"], {"u_cmd": run["u_held"]}, diverged)
+    steps = np.arange(sim.k, sim.k + n)
+    return Segment(n, run["x"], run["frozen"], {"u_cmd": run["u_held"]}, diverged,
+                   steps[steps % sim.record_every == 0],
+                   recorded_aux(sim, run["rec_x"], run["rec_u"], run["rec_c"], run["rec_d"]))
+
+
+def _run(sim: "Simulation", n: int, inputs: tuple, shared: tuple) -> dict:
+    """``n`` steps of the segment from ``sim``'s current state into new arrays (``sim`` is
+    left as it was): the state, held command, frozen flags, divergences and recordings."""
+    B, N = sim.B, sim.plant.n_agents
+    rec_every, n_ch = shared[-1], shared[8]
+    R = sum(1 for k in range(sim.k, sim.k + n) if k % rec_every == 0) if rec_every else 0
+    held = sim._held["u_cmd"]
+    out = {"x": np.array(sim.x, order="C"),  # a new array, as a Python step makes: callers may hold views of the old
+           "u_held": np.zeros((B, N, 3)) if held is None else np.array(held, dtype=float, order="C"),
+           "frozen": sim.frozen.copy(), "div_step": np.full(B, -1, dtype=np.int64),
+           "div_col": np.zeros(B, dtype=np.int64), "rec_x": np.empty((B, R, sim.x.shape[1])),
+           "rec_u": np.empty((B, R, N, 3)), "rec_c": np.empty((B, R, N * n_ch)), "rec_d": np.empty((B, R, 3))}
+    per_member = (out["x"], *inputs, out["frozen"], out["u_held"], out["rec_x"], out["rec_u"], out["rec_c"],
+                  out["rec_d"], out["div_step"], out["div_col"])
+    run_split(_segment, B, B * n * N >= _SPLIT_WORK, per_member, (n, *shared))
+    return out
+
+
+def recorded_aux(sim: "Simulation", X: np.ndarray, U: np.ndarray, C: np.ndarray, Dist: np.ndarray) -> dict:
+    """The stage-1 signals of compiled recordings, as :meth:`Simulation._deriv` builds them:
+    states ``X`` (B, R, n_x), commands ``U`` (B, R, N, 3), delivered channels ``C``
+    (B, R, N·channels) and disturbances ``Dist`` (B, R, 3) on a time axis after the member
+    axis (no observer, sensor model or lag)."""
+    plant_s, _, _, ctrl_s = sim._split(X)
+    truth = sim.plant.truth(plant_s)
+    C = C.reshape(C.shape[:2] + sim.chain.channel_shape)
+    return {"truth": truth, "meas": dict(truth), "est": {}, "command": U, "delivered": C,
+            "before_faults": sim.chain.channels(U), "u_plant": sim.chain.to_plant(C), "disturbance": Dist,
+            "controller_states": ctrl_s[sim.active]}
+
+
+def _segment(x, gains, q_ref, w_ref, J, J_inv, adj, b_ref, f_value, frozen, u_held, rec_x, rec_u, rec_c, rec_d,
+             div_step, div_col, n, k0, ctrl_every, law, flags, c_at, A, lim, D, n_ch, f_kind, f_on, f_onset, f_end,
+             f_mask, d_kind, d_par, d_time, h, limit, rec_every) -> None:
+    """Call :func:`spacecraft_formation_segment` with its one signature: C-contiguous float64
+    arrays (the outputs are written in place and made so by the caller), boolean ``frozen``,
+    int64 index arrays, Python ints and floats (see
+    :func:`sim_core.loops.rigid_spacecraft._segment` for why one signature)."""
+    f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    i64 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
+    spacecraft_formation_segment(
+        x, int(n), int(k0), int(ctrl_every), int(law), i64(flags), i64(c_at), f(gains), f(q_ref), f(w_ref), f(adj),
+        f(b_ref), f(A), f(lim), f(D), int(n_ch), f(J), f(J_inv), f(f_kind), f(f_on), f(f_onset), f(f_end), f(f_mask),
+        f(f_value), i64(d_kind), f(d_par), f(d_time), float(h), float(limit), frozen, u_held, int(rec_every), rec_x,
+        rec_u, rec_c, rec_d, div_step, div_col)
+
+
+def warm() -> None:
+    """Compile (or load) the segment kernel by calling it once on one member (two agents) at rest."""
+    N = 2
+    x = np.zeros((1, 7 * N + 3 * N + 3 * N * N))
+    x[0, 0] = x[0, 4] = 1.0
+    J = np.broadcast_to(np.eye(3), (1, N, 3, 3)).copy()
+    _segment(x, np.ones((1, 5)), x[:, :4].copy(), np.zeros((1, 3)), J, J, np.ones((1, N, N)), np.ones((1, N)),
+             np.zeros((1, 0, 3 * N)), np.zeros(1, dtype=bool), np.zeros((1, N, 3)), np.empty((1, 1, x.shape[1])),
+             np.empty((1, 1, N, 3)), np.empty((1, 1, 3 * N)), np.empty((1, 1, 3)), np.full(1, -1, dtype=np.int64),
+             np.zeros(1, dtype=np.int64), 1, 0, 0, SYNC, np.zeros(3, dtype=np.int64), np.array([7 * N, 10 * N]),
+             np.zeros((0, 0)), np.ones(3), np.zeros((0, 0)), 3, np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0),
+             np.zeros((0, 3 * N)), np.zeros(0, dtype=np.int64), np.zeros((0, 3, 1, 3)), np.zeros((0, 2)), 0.05, 1e6, 1)
+
+
+@kernel
+def _command(law, flags, c_at, xs, q, w, qr, wr, adj, bb, J, g, out, dxs, S):
+    """The active law's command for every agent into ``out`` (N, 3); its state rates into the
+    derivative ``dxs`` when ``dxs`` has rows (else the rates are not needed)."""
+    N = q.shape[0]
+    dq, qjn, Qe, v3, c3, w3, zN3, zNN3 = S
+    if law == CONSENSUS:
+        consensus_pd_into(q, w, qr, adj, bb, g[0], g[1], g[2], out, dq)
+    elif law == SYNC:
+        rate_fb = flags[0] != 0
+        if rate_fb:  # no filters: placeholders the law never reads or writes
+            z, zp, dz, dzp = zN3, zNN3, zN3, zNN3
+        else:
+            z = xs[c_at[0]:c_at[0] + 3 * N].reshape((N, 3))
+            zp = xs[c_at[1]:c_at[1] + 3 * N * N].reshape((N, N, 3))
+            dz = dxs[c_at[0]:c_at[0] + 3 * N].reshape((N, 3))
+            dzp = dxs[c_at[1]:c_at[1] + 3 * N * N].reshape((N, N, 3))
+        distributed_sync_into(q, w, qr, wr, adj, bb, z, zp, J, g[0], g[1], g[2], g[3], g[4], rate_fb, flags[1] != 0,
+                              flags[2] != 0, out, dz, dzp, dq, qjn, v3, c3, w3)
+    else:
+        Qp = xs[c_at[0]:c_at[0] + 4 * N].reshape((N, 4))
+        dQp = dxs[c_at[0]:c_at[0] + 4 * N].reshape((N, 4))
+        abdessameud_tayebi_into(q, qr, Qp, adj, bb, g[0], g[1], g[2], g[3], out, dQp, dq, qjn, Qe, v3)
+
+
+@kernel
+def _derivative(xs, dx, u, t, cmd, b, cfg, P, W):
+    """ẋ of one member at state ``xs`` into ``dx`` under the command ``u`` (N, 3) (computed
+    into ``u`` first when ``cmd``; the law's state rates are computed in every stage), the
+    delivered channels into ``W[0]`` and the disturbance into ``W[1]``. Mirrors
+    :meth:`Simulation._deriv`; the arguments come grouped in tuples (an inlined call with
+    more than 30 arguments does not compile)."""
+    law, flags, c_at, n_ch, N = cfg
+    g, qr, wr, J, Ji, adj, bb, A, lim, D, on, f_kind, f_mask, f_val, d_kind, d_par, d_time, scratch = P
+    ch, d, v3, dem, tau, u_rates, zero3 = W
+    q = xs[0:4 * N].reshape((N, 4))
+    w = xs[4 * N:7 * N].reshape((N, 3))
+    for i in range(dx.shape[0]):
+        dx[i] = 0.0  # states of an inactive law stay where they are
+    # the law: its command when asked for, its state rates always (into dx)
+    _command(law, flags, c_at, xs, q, w, qr, wr, adj, bb, J, g, u if cmd else u_rates, dx, scratch)
+    for j in range(N):  # ActuatorChain.channels per agent: sat(A u_j)
+        for i in range(n_ch):
+            if A.shape[0] > 0:
+                c = 0.0
+                for k in range(3):
+                    c += A[i, k] * u[j, k]
+            else:
+                c = u[j, i]
+            dem[j * n_ch + i] = clip_scalar(c, lim[i]) if lim.shape[0] > 0 else c
+    faults_into(dem, f_kind, on, f_mask, f_val, ch)
+    disturbance_into(d_kind, d_par, d_time, b, t, d, v3)
+    dq = dx[0:4 * N].reshape((N, 4))
+    dw = dx[4 * N:7 * N].reshape((N, 3))
+    for j in range(N):  # every agent: u_p,j + d (Formation.derivative)
+        for i in range(3):
+            if D.shape[0] > 0:
+                s = 0.0
+                for k in range(n_ch):
+                    s += D[i, k] * ch[j * n_ch + k]
+            else:
+                s = ch[j * n_ch + i]
+            tau[i] = s + d[i]
+        rigid_body_derivative_into(q[j], w[j], tau, zero3, J[j], Ji[j], dq[j], dw[j])
+
+
+@kernel
+def spacecraft_formation_segment(x, n, k0, ctrl_every, law, flags, c_at, gains, q_ref, w_ref, adj, b_ref, A, lim, D,
+                                 n_ch, J, J_inv, f_kind, f_on, f_onset, f_end, f_mask, f_value, d_kind, d_par, d_time,
+                                 h, limit, frozen, u_held, rec_every, rec_x, rec_u, rec_c, rec_d, div_step, div_col):
+    """``n`` RK4 steps from step ``k0`` for every member of ``x`` (B, n_x), in place. Views
+    are taken outside the step loop: a slice in the loop costs more than the step's math."""
+    B, NX = x.shape[0], x.shape[1]
+    N = J.shape[1]
+    NF = f_kind.shape[0]
+    xs = np.empty(NX)
+    xn = np.empty(NX)
+    ks = np.empty((4, NX))
+    k1, k2, k3, k4 = ks[0], ks[1], ks[2], ks[3]
+    u = np.empty((N, 3))
+    on = np.zeros(max(NF, 1))
+    W = (np.empty(max(N * n_ch, 1)), np.empty(3), np.empty(3), np.empty(max(N * n_ch, 1)), np.empty(3),
+         np.empty((N, 3)), np.zeros(3))
+    ch, d = W[0], W[1]
+    scratch = (np.empty(4), np.empty(4), np.empty(4), np.empty(3), np.empty(3), np.empty(3), np.empty((N, 3)),
+               np.empty((N, N, 3)))
+    cfg = (law, flags, c_at, n_ch, N)
+    sampled = ctrl_every > 0
+    half = 0.5 * h
+    sixth = h / 6.0
+    for b in range(B):
+        xb = x[b]
+        P = (gains[b], q_ref[b], w_ref[b], J[b], J_inv[b], adj[b], b_ref[b], A, lim, D, on, f_kind, f_mask, f_value[b],
+             d_kind, d_par, d_time, scratch)
+        us = u_held[b] if sampled else u
+        r = 0
+        for j in range(n):
+            k = k0 + j
+            t = k * h
+            for m in range(NF):  # FaultSet.active at the step's start
+                on[m] = 1.0 if f_on[m] != 0.0 and f_onset[m] <= t < f_end[m] else 0.0
+            for s in range(4):  # RK4 (same stage order and sums as sim_core.integrators.rk4)
+                if s == 0:
+                    for i in range(NX):
+                        xs[i] = xb[i]
+                elif s < 3:
+                    kp = ks[s - 1]
+                    for i in range(NX):
+                        xs[i] = xb[i] + half * kp[i]
+                else:
+                    for i in range(NX):
+                        xs[i] = xb[i] + h * k3[i]
+                ts = t if s == 0 else (t + half if s < 3 else t + h)
+                _derivative(xs, ks[s], us, ts, not sampled or (s == 0 and k % ctrl_every == 0), b, cfg, P, W)
+                if s == 0:
+                    if rec_every > 0 and k % rec_every == 0:
+                        for i in range(NX):
+                            rec_x[b, r, i] = xb[i]
+                        for a in range(N):
+                            for i in range(3):
+                                rec_u[b, r, a, i] = us[a, i]
+                        for i in range(3):
+                            rec_d[b, r, i] = d[i]
+                        for i in range(N * n_ch):
+                            rec_c[b, r, i] = ch[i]
+                        r += 1
+                    if frozen[b]:
+                        break
+            if frozen[b]:
+                continue
+            for i in range(NX):
+                xn[i] = xb[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
+            for a in range(N):
+                qa = xn[4 * a:4 * a + 4]
+                quat_normalize_into(qa, qa)
+            bad = first_out_of_range(xn, NX, limit)
+            if bad >= 0:
+                frozen[b] = True
+                div_step[b] = k
+                div_col[b] = bad
+                continue
+            for i in range(NX):
+                xb[i] = xn[i]
