@@ -18,6 +18,7 @@ from sim_core.loops import (
     Segment,
     fault_tolerant_spacecraft,
     quadrotor_attitude,
+    relative_pose,
     rigid_spacecraft,
     spacecraft_formation,
     wheeled_spacecraft,
@@ -28,7 +29,8 @@ if TYPE_CHECKING:
 
 #: the compiled loops of each plant kind, in the order they are tried
 LOOPS: dict[str, tuple[ModuleType, ...]] = {}
-for _m in (rigid_spacecraft, wheeled_spacecraft, fault_tolerant_spacecraft, quadrotor_attitude, spacecraft_formation):
+for _m in (rigid_spacecraft, wheeled_spacecraft, fault_tolerant_spacecraft, quadrotor_attitude, spacecraft_formation,
+           relative_pose):
     LOOPS[_m.PLANT] = LOOPS.get(_m.PLANT, ()) + (_m,)
 
 

@@ -137,7 +137,7 @@ def _source_stamps() -> dict[str, list]:
 
 #: the lazily built parts (:mod:`sim_core.loops` modules; :mod:`sim_core.compiled_loop` names them)
 PARTS: tuple[str, ...] = ("rigid_spacecraft", "wheeled_spacecraft", "fault_tolerant_spacecraft", "quadrotor_attitude",
-                          "spacecraft_formation")
+                          "spacecraft_formation", "relative_pose")
 
 
 def _part_of(name: str) -> str | None:

@@ -110,7 +110,8 @@ def test_a_cold_run_builds_only_the_loop_it_runs(sealed_cache):
     """The peer run built the core and the rigid-spacecraft loop, not the other loops."""
     (d,) = _kernel_dirs(sealed_cache)
     assert _data_files(d, "rigid_spacecraft") and (d / "MANIFEST.rigid_spacecraft.json").exists()
-    for other in ("wheeled_spacecraft", "fault_tolerant_spacecraft", "quadrotor_attitude", "spacecraft_formation"):
+    for other in ("wheeled_spacecraft", "fault_tolerant_spacecraft", "quadrotor_attitude", "spacecraft_formation",
+                  "relative_pose"):
         assert not _data_files(d, other) and not (d / f"MANIFEST.{other}.json").exists()
     state = _sealed_state(sealed_cache)
     assert state[:2] == [None, None] and all("no manifest" in w for w in state[2:])

@@ -20,6 +20,12 @@ from pydantic import BaseModel
 Array = np.ndarray
 
 
+def along(x: Array, extra: int) -> Array:
+    """``x`` (members first) with ``extra`` unit axes after the member axis, so that a
+    per-member gain or reference broadcasts against signals with a time axis (B, R, ...)."""
+    return x.reshape(x.shape[:1] + (1,) * extra + x.shape[1:]) if extra else x
+
+
 @dataclass(frozen=True)
 class BuildContext:
     """What a law is built with besides its parameters and plant: the scenario's reference

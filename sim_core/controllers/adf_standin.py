@@ -8,7 +8,7 @@ performance". The paper gives neither its law nor its treatment of faults.
 **What we assumed (ours).** The DFF structure of eqs. (28)-(31) without the parts the paper
 credits to DFF: the same terminal sliding manifold (28) and nominal part Ξ̂_0 (31), no adaptive
 fault estimate ρ̂ (30) and no linear term κ̂ ŝ, and the sign replaced by the same boundary
-layer Φ as DFF::
+layer Φ as DFF (it runs DFF's kernel with the adaptation and the linear term set to zero)::
 
     s_i  = e_ωi + c_i  sig^α(e_ξi),      s'_i = e_vi + c'_i sig^α(e_pi)         (28), ĉ = c + ε c'
     τ_u  = -Ξ'_0 - k  sat(s /Φ)                                               (ours)
@@ -28,7 +28,6 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.controllers.dual_quaternion_fault_tolerant import DualQuaternionFaultTolerant
-from sim_core.math import sat_linear
 from sim_core.registry import ComponentParams, register
 from sim_core.types import Inertia, PosFloat
 
@@ -57,14 +56,14 @@ class ADFStandin(DualQuaternionFaultTolerant):
     def initial_state(self, meas: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         return {}
 
-    def command(self, t: float, meas: dict[str, np.ndarray], ref: dict[str, np.ndarray],
-                states: dict[str, np.ndarray]) -> np.ndarray:
-        e_xi, e_p, e_w, e_v, s, s2 = self._surfaces(meas, ref)
-        Xi, Xi_t = self._nominal(meas, e_xi, e_p, e_w, e_v)
-        inv_phi = 1.0 / self.g("boundary_layer")
-        f = -Xi - self.g("k_dual") * sat_linear(s2, 1.0, inv_phi)
-        tau = -Xi_t - self.g("k") * sat_linear(s, 1.0, inv_phi)
-        return np.concatenate([f, tau], -1)
+    def kernel_parameters(self) -> tuple[np.ndarray, np.ndarray]:
+        """DFF's kernel with β = k, β' = k' and the adaptation and linear term off: every
+        member's gains ``(B, 13)`` in :func:`dff_into`'s order and nominal inertia."""
+        g = self.gains
+        zero = np.zeros_like(g["k"])
+        cols = [g["alpha"], g["c"], g["c_dual"], g["k"], g["k_dual"], zero, zero, zero, zero, zero,
+                g["boundary_layer"], g["singularity_delta"], g["nominal_mass"]]
+        return np.stack(cols, axis=1), g["nominal_inertia"]
 
     def derivative(self, t, meas, ref, states, applied) -> dict[str, np.ndarray]:
         return {}

@@ -29,7 +29,9 @@ is the nominal m_f0, J_f0 of DFF. With ``V = ½ m s_pᵀ s_p + ½ s_aᵀ J s_a``
 estimation errors, ``V̇ = -K_v‖s_p‖² - K_ω‖s_a‖²`` for constant disturbances and no
 saturation. Ref. [16]'s own law uses the dual-quaternion logarithm error and its own
 regressor; a comparison that holds against this law is a comparison with our stand-in. The
-law sees neither the faults nor the true mass and inertia.
+law sees neither the faults nor the true mass and inertia. One member's law is one kernel
+(:func:`adt_into`), which the batched methods call through a generalized ufunc and the
+compiled loop calls directly.
 """
 
 from __future__ import annotations
@@ -39,15 +41,76 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from sim_core.controllers._base import Controller
-from sim_core.math import cross, quat_conjugate, quat_error, quat_rotate
+from sim_core.controllers._base import Controller, along
+from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.functions import cross3
+from sim_core.math.quaternion import quat_error_into, quat_rotate_into
+from sim_core.plants.relative_pose import natural_wrench_into
 from sim_core.registry import ComponentParams, register
 from sim_core.types import Inertia, NonNegFloat, PosFloat
 
-#: symmetric basis of the inertia: J = Σ_k θ_k E_k for θ = (J11, J22, J33, J12, J13, J23)
-_BASIS = np.zeros((6, 3, 3))
-for _k, (_i, _j) in enumerate([(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]):
-    _BASIS[_k, _i, _j] = _BASIS[_k, _j, _i] = 1.0
+@kernel
+def adt_into(q, p, w, v, nu, q_ref, p_ref, theta, d_hat, g, bound, a, e, mu, out, s_p, s_a, dth, dd, W, Y, C):
+    """One member's ADT stand-in: the sliding variables into ``s_p``, ``s_a``, the command into
+    ``out`` (force, then torque) and the estimates' rates into ``dth`` (θ̂: J11, J22, J33, J12,
+    J13, J23, m) and ``dd`` (d̂, projected onto ``|d̂| <= bound``). ``g``: K_r, K_q, K_v, K_ω,
+    K_f, K_τ, K_i (7); ``W`` (4, 4), ``Y`` (10, 3), ``C`` (3, 3): scratch."""
+    K_r, K_q, K_v, K_w, K_f, K_t = g[0], g[1], g[2], g[3], g[4], g[5]
+    eq, e_p, F, T = W[0], W[1], W[2], W[3]
+    quat_error_into(q, q_ref, eq)
+    q0 = eq[0]
+    eq[1], eq[2], eq[3] = -eq[1], -eq[2], -eq[3]
+    quat_rotate_into(eq, p_ref, e_p)
+    eq[1], eq[2], eq[3] = -eq[1], -eq[2], -eq[3]
+    x0, x1, x2 = cross3(eq[1], eq[2], eq[3], w[0], w[1], w[2])
+    qv_dot = (0.5 * (q0 * w[0] + x0), 0.5 * (q0 * w[1] + x1), 0.5 * (q0 * w[2] + x2))
+    for i in range(3):
+        e_p[i] = p[i] - e_p[i]
+        s_p[i] = v[i] + K_r * e_p[i]
+        s_a[i] = w[i] + K_q * eq[1 + i]
+    x0, x1, x2 = cross3(w[0], w[1], w[2], e_p[0], e_p[1], e_p[2])
+    ep_dot = (v[0] - x0, v[1] - x1, v[2] - x2)
+    # regressors: the natural wrench of unit mass (Y_m) and of each inertia basis matrix (Y_k)
+    J = Y[7:10]  # the inertia basis matrix E_k, zero between uses
+    for i in range(3):
+        for k in range(3):
+            J[i, k] = 0.0
+    natural_wrench_into(q, p, w, v, nu, a, e, mu, 1.0, J, F, T, C)
+    for i in range(3):
+        Y[6, i] = F[i] + K_r * ep_dot[i]
+    for k in range(6):
+        r, c = _BASIS_ENTRY[k]
+        J[r, c] = J[c, r] = 1.0
+        natural_wrench_into(q, p, w, v, nu, a, e, mu, 0.0, J, F, T, C)
+        kq0, kq1, kq2 = K_q * qv_dot[0], K_q * qv_dot[1], K_q * qv_dot[2]
+        for i in range(3):  # T_0(E_k) + E_k K_q q̇_ev
+            Y[k, i] = T[i] + (J[i, 0] * kq0 + J[i, 1] * kq1 + J[i, 2] * kq2)
+        J[r, c] = J[c, r] = 0.0
+    for i in range(3):
+        tau = 0.0
+        for k in range(6):
+            tau += theta[k] * Y[k, i]
+        out[i] = -theta[6] * Y[6, i] - K_v * s_p[i] - d_hat[i]
+        out[3 + i] = -tau - K_w * s_a[i] - d_hat[3 + i]
+    for k in range(6):
+        dth[k] = (Y[k, 0] * s_a[0] + Y[k, 1] * s_a[1] + Y[k, 2] * s_a[2]) * g[6 + k]
+    dth[6] = (Y[6, 0] * s_p[0] + Y[6, 1] * s_p[1] + Y[6, 2] * s_p[2]) * g[12]
+    for i in range(3):
+        dd[i] = K_f * s_p[i]
+        dd[3 + i] = K_t * s_a[i]
+    for i in range(6):  # projection onto |d̂| <= bound
+        if abs(d_hat[i]) >= bound[i] and d_hat[i] * dd[i] > 0:
+            dd[i] = 0.0
+
+
+#: (row, column) of each symmetric inertia basis matrix E_k, in θ's order
+_BASIS_ENTRY = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
+
+
+@gufunc("(k),(m),(m),(m),(),(k),(m),(t),(l),(g),(l),(),(),()->(l),(m),(m),(t),(l)")
+def _adt(q, p, w, v, nu, q_ref, p_ref, theta, d_hat, g, bound, a, e, mu, out, s_p, s_a, dth, dd):
+    adt_into(q, p, w, v, nu, q_ref, p_ref, theta, d_hat, g, bound, a, e, mu, out, s_p, s_a, dth, dd,
+             np.empty((4, 4)), np.empty((10, 3)), np.empty((3, 3)))
 
 
 class ADTStandinParams(ComponentParams):
@@ -84,41 +147,25 @@ class ADTStandin(Controller):
         theta = np.concatenate([J0[:, [0, 1, 2, 0, 0, 1], [0, 1, 2, 1, 2, 2]], self.gains["nominal_mass"][:, None]], -1)
         return {"theta_hat": theta, "d_hat": np.zeros((len(theta), 6))}
 
-    def _terms(self, meas: dict[str, np.ndarray], ref: dict[str, np.ndarray]):
-        eq = quat_error(meas["q"], ref["q"])
-        q0, qv = eq[:, :1], eq[:, 1:]
-        e_p = meas["p"] - quat_rotate(quat_conjugate(eq), ref["p"])
-        w, v = meas["omega"], meas["v"]
-        s_p = v + self.g("K_r") * e_p
-        s_a = w + self.g("K_q") * qv
-        ep_dot = v - cross(w, e_p)
-        qv_dot = 0.5 * (q0 * w + cross(qv, w))
-        # regressors: the natural wrench of unit mass and of each inertia basis matrix, in one call
-        B = len(eq)
-        tiled = {k: np.repeat(x, 7, axis=0) for k, x in meas.items() if isinstance(x, np.ndarray) and len(x) == B}
-        inertia = np.concatenate([_BASIS, np.zeros((1, 3, 3))])
-        F, T = self.plant.natural_wrench(tiled, np.tile([[0.0]] * 6 + [[1.0]], (B, 1)), np.tile(inertia, (B, 1, 1)))
-        Y_m = F.reshape(B, 7, 3)[:, 6] + self.g("K_r") * ep_dot
-        Y_J = T.reshape(B, 7, 3)[:, :6] + np.einsum("kij,bj->bki", _BASIS, self.g("K_q") * qv_dot)
-        return s_p, s_a, Y_m, Y_J
+    def _evaluate(self, meas, ref, states):
+        """The command, sliding variables and estimates' rates of every member (:func:`adt_into`)."""
+        G = self.gains
+        g = np.concatenate([np.stack([G[k] for k in ("K_r", "K_q", "K_v", "K_omega", "K_f", "K_tau")], axis=1),
+                            G["K_i"]], axis=1)
+        pl = self.plant
+        x = meas["q"].ndim - 2  # a time axis after the members (recorded signals)
+        return _adt(meas["q"], meas["p"], meas["omega"], meas["v"], meas["nu"][..., 0], along(ref["q"], x),
+                    along(ref["p"], x), states["theta_hat"], states["d_hat"], along(g, x),
+                    along(G["disturbance_bound"], x), along(pl.a, x), along(pl.e, x), along(pl.mu[:, 0], x))
 
     def command(self, t: float, meas: dict[str, np.ndarray], ref: dict[str, np.ndarray],
                 states: dict[str, np.ndarray]) -> np.ndarray:
-        s_p, s_a, Y_m, Y_J = self._terms(meas, ref)
-        th, d = states["theta_hat"], states["d_hat"]
-        f = -th[:, 6:7] * Y_m - self.g("K_v") * s_p - d[:, :3]
-        tau = -np.einsum("bk,bki->bi", th[:, :6], Y_J) - self.g("K_omega") * s_a - d[:, 3:]
-        return np.concatenate([f, tau], -1)
+        return self._evaluate(meas, ref, states)[0]
 
     def derivative(self, t, meas, ref, states, applied) -> dict[str, np.ndarray]:
-        s_p, s_a, Y_m, Y_J = self._terms(meas, ref)
-        Ki = self.gains["K_i"]
-        dth = np.concatenate([np.einsum("bki,bi->bk", Y_J, s_a), np.sum(Y_m * s_p, -1, keepdims=True)], -1) * Ki
-        dd = np.concatenate([self.g("K_f") * s_p, self.g("K_tau") * s_a], -1)
-        d, bound = states["d_hat"], self.gains["disturbance_bound"]
-        dd = np.where((np.abs(d) >= bound) & (d * dd > 0), 0.0, dd)  # projection onto |d̂| <= bound
+        _, _, _, dth, dd = self._evaluate(meas, ref, states)
         return {"theta_hat": dth, "d_hat": dd}
 
     def signals(self, meas, ref, states) -> dict[str, np.ndarray]:
-        s_p, s_a, _, _ = self._terms(meas, ref)
+        _, s_p, s_a, _, _ = self._evaluate(meas, ref, states)
         return {"sliding_s": s_a, "sliding_s_dual": s_p}

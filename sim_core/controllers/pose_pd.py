@@ -14,9 +14,28 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.controllers._base import Controller
-from sim_core.math import quat_error, quat_to_rotvec
+from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.quaternion import quat_error_into, quat_to_rotvec_into
 from sim_core.registry import ComponentParams, register
 from sim_core.types import NonNegFloat
+
+
+@kernel
+def pose_pd_into(q, p, w, v, q_ref, p_ref, kpp, kdp, kpq, kdq, out, qe, th):
+    """One member's wrench ``[f, τ]`` into ``out`` (``qe`` (4), ``th`` (3): scratch)."""
+    quat_error_into(q, q_ref, qe)
+    quat_to_rotvec_into(qe, th)
+    for i in range(3):
+        out[i] = -kpp * (p[i] - p_ref[i]) - kdp * v[i]
+        out[3 + i] = -kpq * th[i] - kdq * w[i]
+
+
+@gufunc("(n),(m),(m),(m),(n),(m),(),(),(),(),(l)->(l)")
+def _pose_pd(q, p, w, v, q_ref, p_ref, kpp, kdp, kpq, kdq, like, out):
+    pose_pd_into(q, p, w, v, q_ref, p_ref, kpp, kdp, kpq, kdq, out, np.empty(4), np.empty(3))
+
+
+_W6 = np.zeros(6)  # gives the wrench its core dimension
 
 
 class PosePDParams(ComponentParams):
@@ -37,8 +56,10 @@ class PosePD(Controller):
     def command_shape_for(cls, plant) -> tuple[int, ...]:
         return (6,)
 
+    #: the gains in the order the compiled loop passes them to the kernel
+    kernel_gains = ("kp_position", "kd_position", "kp_attitude", "kd_attitude")
+
     def command(self, t, meas, ref, states):
-        theta_n = quat_to_rotvec(quat_error(meas["q"], ref["q"]))
-        f = -self.g("kp_position") * (meas["p"] - ref["p"]) - self.g("kd_position") * meas["v"]
-        tau = -self.g("kp_attitude") * theta_n - self.g("kd_attitude") * meas["omega"]
-        return np.concatenate([f, tau], -1)
+        g = self.gains
+        return _pose_pd(meas["q"], meas["p"], meas["omega"], meas["v"], ref["q"], ref["p"], g["kp_position"],
+                        g["kd_position"], g["kp_attitude"], g["kd_attitude"], _W6)

@@ -125,6 +125,7 @@ def _quat_exp(v, like, out):
 
 
 _Q4 = np.zeros(4)
+_V3 = np.zeros(3)  # gives a 3-vector output its core dimension
 
 
 def quat_exp(v: ArrayLike) -> NDArray[np.float64]:
@@ -149,9 +150,26 @@ def quat_from_rotvec(phi: ArrayLike) -> NDArray[np.float64]:
     return quat_exp(0.5 * np.asarray(phi, dtype=float))
 
 
+@kernel
+def quat_to_rotvec_into(q, out):
+    """One member's rotation vector ``θ n``, θ in ``[0, π]``, into ``out``: ``2 ln`` of the
+    canonical ``q`` (:func:`quat_log` of :func:`quat_canonical`, step by step)."""
+    sg = -1.0 if q[0] < 0 else 1.0
+    q0 = min(max(sg * q[0], -1.0), 1.0)
+    v0, v1, v2 = sg * q[1], sg * q[2], sg * q[3]
+    s = np.sqrt(v0 * v0 + v1 * v1 + v2 * v2)
+    f = 1.0 / (1.0 if abs(q0) < _EPS else q0) if s < 1e-8 else np.arctan2(s, q0) / s
+    out[0], out[1], out[2] = 2.0 * (f * v0), 2.0 * (f * v1), 2.0 * (f * v2)
+
+
+@gufunc("(n),(m)->(m)")
+def _quat_to_rotvec(q, like, out):
+    quat_to_rotvec_into(q, out)
+
+
 def quat_to_rotvec(q: ArrayLike) -> NDArray[np.float64]:
-    """Rotation vector ``θ n`` with θ in ``[0, π]`` (shortest rotation)."""
-    return 2.0 * quat_log(quat_canonical(q))
+    """Rotation vector ``θ n`` with θ in ``[0, π]`` (shortest rotation; :func:`quat_to_rotvec_into`)."""
+    return _quat_to_rotvec(np.asarray(q, dtype=float), _V3)
 
 
 @kernel

@@ -17,6 +17,10 @@ Gravity is point mass plus gravity gradient (§3.3)::
 
 The leader's true anomaly ν is a state, ``ν̇ = sqrt(μ/p³)(1 + e cos ν)²``. The input is the
 wrench ``[f, τ]`` in follower axes (6 channels); so is the disturbance.
+
+One member's natural wrench and derivative are kernels (:func:`natural_wrench_into`,
+:func:`relative_pose_derivative_into`), which the batched methods call through generalized
+ufuncs and the compiled loop (:mod:`sim_core.loops.relative_pose`) calls directly.
 """
 
 from __future__ import annotations
@@ -26,8 +30,11 @@ from typing import Literal, Sequence
 import numpy as np
 from pydantic import Field
 
-from sim_core.math import cross, dcm_from_quat, quat_kinematics, quat_normalize
+from sim_core.math import quat_normalize
+from sim_core.math.compiled import gufunc, kernel
 from sim_core.math.dual_quaternion import dq_from_pose
+from sim_core.math.functions import cross3
+from sim_core.math.quaternion import quat_kinematics_into
 from sim_core.plants._base import Plant
 from sim_core.registry import ComponentParams, register
 from sim_core.stacking import stack
@@ -60,21 +67,105 @@ class RelativePoseParams(ComponentParams):
     initial: RelativeInitial = Field(default_factory=RelativeInitial)
 
 
-def _hill_leader(nu, a, e, mu):
-    """Leader state in its own Hill axes: r_l, ω_l, ω̇_l, v_l, v̇_l (each (B, 3)) and ν̇."""
+@kernel
+def hill_leader_of(nu, a, e, mu):
+    """The leader's orbit at true anomaly ν: ``(r, ṙ, r̈, ν̇, ν̈)`` (its state in its own Hill
+    axes: r_l = [r, 0, 0], ω_l = [0, 0, ν̇], ω̇_l = [0, 0, ν̈], v_l = [ṙ, r ν̇, 0],
+    v̇_l = [r̈, ṙ ν̇ + r ν̈, 0])."""
     slr = a * (1.0 - e**2)
-    r = slr / (1.0 + e * np.cos(nu))
-    nud = np.sqrt(mu / slr**3) * (1.0 + e * np.cos(nu)) ** 2
+    c = 1.0 + e * np.cos(nu)
+    r = slr / c
+    nud = np.sqrt(mu / slr**3) * c**2
     rd = np.sqrt(mu / slr) * e * np.sin(nu)
     nudd = -2.0 * rd * nud / r
     rdd = r * nud**2 - mu / r**2
-    z = np.zeros_like(r)
-    r_l = np.stack([r, z, z], -1)
-    w_l = np.stack([z, z, nud], -1)
-    wd_l = np.stack([z, z, nudd], -1)
-    v_l = np.stack([rd, r * nud, z], -1)
-    vd_l = np.stack([rdd, rd * nud + r * nudd, z], -1)
-    return r_l, w_l, wd_l, v_l, vd_l, nud
+    return r, rd, rdd, nud, nudd
+
+
+@kernel
+def _body(C, x0, x1, x2):
+    """``C x`` for the 3×3 ``C`` (a tuple)."""
+    return (C[0, 0] * x0 + C[0, 1] * x1 + C[0, 2] * x2, C[1, 0] * x0 + C[1, 1] * x1 + C[1, 2] * x2,
+            C[2, 0] * x0 + C[2, 1] * x1 + C[2, 2] * x2)
+
+
+@kernel
+def natural_wrench_into(q, p, w, v, nu, a, e, mu, mass, J, F, T, C):
+    """One member's wrench terms of eq. (22) other than control and disturbance, for a
+    follower of ``mass`` and inertia ``J``, into ``F`` and ``T`` (``m v̇ = F + f``,
+    ``J ω̇ = T + τ``); ``C``: 3×3 scratch, receives ``R(q)ᵀ``."""
+    r, rd, rdd, nud, nudd = hill_leader_of(nu, a, e, mu)
+    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
+    d = q0 * q0 - (q1 * q1 + q2 * q2 + q3 * q3)
+    # C = R(q)ᵀ with R = (q0² - qvᵀqv) I + 2 qv qvᵀ + 2 q0 S(qv)   (dcm_from_quat)
+    C[0, 0], C[1, 1], C[2, 2] = d + 2.0 * q1 * q1, d + 2.0 * q2 * q2, d + 2.0 * q3 * q3
+    C[1, 0], C[0, 1] = 2.0 * q1 * q2 - 2.0 * q0 * q3, 2.0 * q2 * q1 + 2.0 * q0 * q3
+    C[2, 0], C[0, 2] = 2.0 * q1 * q3 + 2.0 * q0 * q2, 2.0 * q3 * q1 - 2.0 * q0 * q2
+    C[2, 1], C[1, 2] = 2.0 * q2 * q3 - 2.0 * q0 * q1, 2.0 * q3 * q2 + 2.0 * q0 * q1
+    ww0, ww1, ww2 = _body(C, 0.0, 0.0, nud)                               # w = C ω_l
+    c0, c1, c2 = cross3(ww0, ww1, ww2, p[0], p[1], p[2])
+    b0, b1, b2 = _body(C, rd, r * nud, 0.0)
+    uu0, uu1, uu2 = b0 + c0, b1 + c1, b2 + c2                             # u = C v_l + w × p
+    wf0, wf1, wf2 = w[0] + ww0, w[1] + ww1, w[2] + ww2
+    vf0, vf1, vf2 = v[0] + uu0, v[1] + uu1, v[2] + uu2
+    wd0, wd1, wd2 = _body(C, 0.0, 0.0, nudd)                              # C ω̇_l
+    b0, b1, b2 = _body(C, r, 0.0, 0.0)
+    rf0, rf1, rf2 = b0 + p[0], b1 + p[1], b2 + p[2]                       # r_f = C r_l + p
+    rn = np.sqrt(rf0 * rf0 + rf1 * rf1 + rf2 * rf2)
+    g = -mu * mass
+    j0, j1, j2 = _body(J, rf0, rf1, rf2)
+    t0, t1, t2 = cross3(rf0, rf1, rf2, j0, j1, j2)
+    kg = 3.0 * mu / rn**5
+    a0, a1, a2 = cross3(wf0, wf1, wf2, vf0, vf1, vf2)
+    e0, e1, e2 = cross3(w[0], w[1], w[2], uu0, uu1, uu2)
+    h0, h1, h2 = cross3(v[0], v[1], v[2], ww0, ww1, ww2)
+    b0, b1, b2 = _body(C, rdd, rd * nud + r * nudd, 0.0)                  # C v̇_l
+    c0, c1, c2 = cross3(wd0, wd1, wd2, p[0], p[1], p[2])
+    F[0] = mass * (-a0 + e0 + h0 - (b0 + c0)) + g * rf0 / rn**3
+    F[1] = mass * (-a1 + e1 + h1 - (b1 + c1)) + g * rf1 / rn**3
+    F[2] = mass * (-a2 + e2 + h2 - (b2 + c2)) + g * rf2 / rn**3
+    j0, j1, j2 = _body(J, wf0, wf1, wf2)
+    a0, a1, a2 = cross3(wf0, wf1, wf2, j0, j1, j2)
+    e0, e1, e2 = cross3(w[0], w[1], w[2], ww0, ww1, ww2)
+    j0, j1, j2 = _body(J, e0 - wd0, e1 - wd1, e2 - wd2)
+    T[0] = -a0 + j0 + kg * t0
+    T[1] = -a1 + j1 + kg * t1
+    T[2] = -a2 + j2 + kg * t2
+
+
+@kernel
+def relative_pose_derivative_into(q, p, w, v, nu, u, d, a, e, mu, m, J, J_inv, dq, dp, dw, dv, F, T, C):
+    """One member's ẋ (eq. 22 and the leader's ν̇) under the wrench input ``u`` and
+    disturbance ``d`` (force, then torque), into ``dq``, ``dp``, ``dw``, ``dv``; returns ν̇
+    (``F``, ``T``: 3 values of scratch each, ``C``: 3×3)."""
+    natural_wrench_into(q, p, w, v, nu, a, e, mu, m, J, F, T, C)
+    quat_kinematics_into(q, w, dq)
+    c0, c1, c2 = cross3(w[0], w[1], w[2], p[0], p[1], p[2])
+    dp[0], dp[1], dp[2] = v[0] - c0, v[1] - c1, v[2] - c2
+    t0, t1, t2 = T[0] + u[3] + d[3], T[1] + u[4] + d[4], T[2] + u[5] + d[5]
+    dw[0], dw[1], dw[2] = _body(J_inv, t0, t1, t2)
+    for i in range(3):
+        dv[i] = (F[i] + u[i] + d[i]) / m
+    return hill_leader_of(nu, a, e, mu)[3]
+
+
+@gufunc("(),(),(),(),(k)->(k)")
+def _hill_leader(nu, a, e, mu, like, out):
+    out[0], out[1], out[2], out[3], out[4] = hill_leader_of(nu, a, e, mu)
+
+
+_F5 = np.zeros(5)  # gives the leader's five values their core dimension
+
+
+@gufunc("(n),(m),(m),(m),(),(),(),(),(),(m,m)->(m),(m)")
+def _natural_wrench(q, p, w, v, nu, a, e, mu, mass, J, F, T):
+    natural_wrench_into(q, p, w, v, nu, a, e, mu, mass, J, F, T, np.empty((3, 3)))
+
+
+@gufunc("(n),(m),(m),(m),(o),(k),(k),(),(),(),(),(m,m),(m,m)->(n),(m),(m),(m),(o)")
+def _relative_pose_derivative(q, p, w, v, nu, u, d, a, e, mu, m, J, J_inv, dq, dp, dw, dv, dnu):
+    dnu[0] = relative_pose_derivative_into(q, p, w, v, nu[0], u, d, a, e, mu, m, J, J_inv, dq, dp, dw, dv,
+                                           np.empty(3), np.empty(3), np.empty((3, 3)))
 
 
 @register("plant")
@@ -104,41 +195,26 @@ class RelativePose(Plant):
         return s
 
     def leader(self, nu: np.ndarray):
-        return _hill_leader(nu, self.a, self.e, self.mu[:, 0])
+        """The leader's state in its own Hill axes at true anomaly ``nu`` (B,): r_l, ω_l, ω̇_l,
+        v_l, v̇_l (each (B, 3)) and ν̇ (:func:`hill_leader_of`)."""
+        r, rd, rdd, nud, nudd = np.moveaxis(_hill_leader(nu, self.a, self.e, self.mu[:, 0], _F5), -1, 0)
+        z = np.zeros_like(r)
+        return (np.stack([r, z, z], -1), np.stack([z, z, nud], -1), np.stack([z, z, nudd], -1),
+                np.stack([rd, r * nud, z], -1), np.stack([rdd, rd * nud + r * nudd, z], -1), nud)
 
     def natural_wrench(self, s: dict, mass: np.ndarray, inertia: np.ndarray):
         """The wrench terms of eq. (22) other than control and disturbance, for a follower of
-        ``mass`` (B, 1) and ``inertia`` (B, 3, 3): ``(F, T)`` such that
-        ``m v̇ = F + f`` and ``J ω̇ = T + τ``. The plant uses its true mass and inertia; the
-        DFF law's nominal part Ξ̂_0 (31) calls it with the nominal ones."""
-        q, p, w, v = s["q"], s["p"], s["omega"], s["v"]
-        r_l, w_l, wd_l, v_l, vd_l, _ = self.leader(s["nu"][:, 0])
-        C = np.swapaxes(dcm_from_quat(q), -1, -2)
-        mv = lambda M, x: np.einsum("bij,bj->bi", M, x)  # noqa: E731
-        ww = mv(C, w_l)
-        uu = mv(C, v_l) + cross(ww, p)
-        wf = w + ww
-        vf = v + uu
-        wd_c = mv(C, wd_l)
-        r_f = mv(C, r_l) + p
-        rn = np.linalg.norm(r_f, axis=-1, keepdims=True)
-        f_g = -self.mu * mass * r_f / rn**3
-        tau_g = 3.0 * self.mu / rn**5 * cross(r_f, mv(inertia, r_f))
-        F = mass * (-cross(wf, vf) + cross(w, uu) + cross(v, ww) - (mv(C, vd_l) + cross(wd_c, p))) + f_g
-        T = -cross(wf, mv(inertia, wf)) + mv(inertia, cross(w, ww) - wd_c) + tau_g
-        return F, T
+        ``mass`` (B, 1) and ``inertia`` (B, 3, 3): ``(F, T)`` such that ``m v̇ = F + f`` and
+        ``J ω̇ = T + τ`` (:func:`natural_wrench_into`). The plant uses its true mass and
+        inertia; the laws' nominal parts call the kernel with the nominal ones."""
+        return _natural_wrench(s["q"], s["p"], s["omega"], s["v"], s["nu"][..., 0], self.a, self.e, self.mu[:, 0],
+                               np.asarray(mass, dtype=float)[..., 0], inertia)
 
     def derivative(self, t, s, u_in, d):
-        q, p, w, v = s["q"], s["p"], s["omega"], s["v"]
-        F, T = self.natural_wrench(s, self.m, self.J)
-        _, _, _, _, _, nud = self.leader(s["nu"][:, 0])
-        return {
-            "q": quat_kinematics(q, w),
-            "p": v - cross(w, p),
-            "omega": np.einsum("bij,bj->bi", self.J_inv, T + u_in[:, 3:] + d[:, 3:]),
-            "v": (F + u_in[:, :3] + d[:, :3]) / self.m,
-            "nu": nud[:, None],
-        }
+        dq, dp, dw, dv, dnu = _relative_pose_derivative(
+            s["q"], s["p"], s["omega"], s["v"], s["nu"], u_in, d, self.a, self.e, self.mu[:, 0], self.m[:, 0],
+            self.J, self.J_inv)
+        return {"q": dq, "p": dp, "omega": dw, "v": dv, "nu": dnu}
 
     def normalize(self, s):
         s["q"] = quat_normalize(s["q"])
@@ -147,7 +223,7 @@ class RelativePose(Plant):
     def truth(self, s):
         out = dict(s)
         out["dual_quaternion"] = dq_from_pose(s["q"], s["p"])
-        out["dual_part"] = out["dual_quaternion"][:, 4:]
+        out["dual_part"] = out["dual_quaternion"][..., 4:]
         return out
 
     def control_signals(self, u):

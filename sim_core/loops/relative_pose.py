@@ -1,0 +1,315 @@
+"""The compiled closed loop of the chaser-target relative pose in dual quaternions (the Dong,
+Hu & Ma 2016 compositions, seed-002): a segment of steps, for every member, in machine code.
+
+Per member, RK4 stage and step it does what :meth:`Simulation._deriv` does, with the same
+kernels::
+
+    u     = law(q, p, ω, v, ν, q_d, p_d, law states; gains)   the wrench [f, τ], per stage or held
+    c     = sat(A u),  τ_f = F(c, t_k),  u_p = D τ_f            faults at the step's start
+    ẋ     = [q̇, ṗ, ω̇, v̇, ν̇](u_p, d(t))  (eq. 22),  the active law's state rates
+    x⁺    = RK4(x, h), q⁺ ← unit, divergence check (the member freezes, as in Python)
+
+At every recording step the loop writes the state, the stage-1 command, the delivered
+channels and the disturbance; :func:`recorded_aux` rebuilds the other stage-1 signals from
+them with the components' batched functions.
+
+Covered: the relative_pose plant; the active law one of :data:`LAWS` (DFF with its adaptive
+estimates, the ADF stand-in, the ADT stand-in with its estimates, the pose PD; an inactive
+law's states stay where they are, as in Python); allocation, saturation and distribution;
+any faults (on or off); a wrench disturbance of terms with a kernel; RK4. Not covered (the
+Python loop runs it, and :func:`not_covered` says why): an observer, a sensor model, an
+actuator lag, another integrator.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from sim_core.actuators.faults import faults_into
+from sim_core.controllers.adt_standin import adt_into
+from sim_core.controllers.dual_quaternion_fault_tolerant import dff_into
+from sim_core.controllers.pose_pd import pose_pd_into
+from sim_core.disturbances.time_functions import disturbance_into
+from sim_core.math.compiled import kernel
+from sim_core.math.functions import clip_scalar
+from sim_core.math.quaternion import quat_normalize_into
+from sim_core.plants.relative_pose import relative_pose_derivative_into
+from sim_core.loops import Segment
+from sim_core.loops.divergence import first_out_of_range
+from sim_core.loops.member_split import run_split
+
+if TYPE_CHECKING:
+    from sim_core.simulation import Simulation
+
+#: the plant kind this loop integrates
+PLANT = "relative_pose"
+#: laws with a kernel, by code
+LAWS: dict[str, int] = {"dual_quaternion_fault_tolerant": 0, "adf_standin": 0, "adt_standin": 1, "pose_pd": 2}
+DFF, ADT, POSE_PD = 0, 1, 2
+#: the state blocks of each law code, in kernel order
+STATES = {DFF: ("rho_hat",), ADT: ("theta_hat", "d_hat"), POSE_PD: ()}
+#: member-steps below which a segment runs in the calling thread only
+_SPLIT_WORK = 2048
+
+
+def not_covered(sim: "Simulation") -> str | None:
+    """Why ``sim`` in its current switch state cannot run compiled (None: it can)."""
+    if sim.method != "rk4":
+        return f"integrator {sim.method}"
+    law = sim.controllers[sim.active]
+    if law.kind not in LAWS:
+        return f"controller {law.kind}"
+    if sim.observer is not None:
+        return "an observer"
+    if sim.att_noise is not None or sim.gyro is not None:
+        return "a sensor model"
+    if sim.chain.T > 0:
+        return "an actuator lag"
+    if sim.disturbance.kernel_terms() is None:
+        return "a disturbance term without a kernel"
+    return None
+
+
+def _law(sim: "Simulation") -> tuple[int, np.ndarray, np.ndarray]:
+    """The active law's code, its gains ``(B, G)`` in kernel order and where its state blocks
+    start (-1: absent, e.g. the ADF stand-in's)."""
+    law = sim.controllers[sim.active]
+    code = LAWS[law.kind]
+    B = sim.B
+    if code == DFF:
+        g, J0 = law.kernel_parameters()
+        gains = np.concatenate([g, J0.reshape(B, 9)], axis=1)
+    elif code == ADT:
+        G = law.gains
+        gains = np.concatenate([np.stack([G[k] for k in ("K_r", "K_q", "K_v", "K_omega", "K_f", "K_tau")], axis=1),
+                                G["K_i"], G["disturbance_bound"]], axis=1)
+    else:
+        gains = np.stack([law.gains[k] for k in law.kernel_gains], axis=1)
+    at = [sim.layout.slices[p].start if (p := f"controller.{sim.active}.{k}") in sim.layout.slices else -1
+          for k in STATES[code]]
+    return code, np.ascontiguousarray(gains), np.array(at + [-1] * (2 - len(at)), dtype=np.int64)
+
+
+def advance(sim: "Simulation", n: int, record: bool) -> Segment:
+    """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
+    indices and their stage-1 signals (:func:`recorded_aux`)."""
+    B, plant, chain = sim.B, sim.plant, sim.chain
+    n_ch = chain.channel_shape[-1]
+    A = chain.A if chain.A is not None else np.zeros((0, 0))
+    D = chain.D if chain.D is not None else np.zeros((0, 0))
+    lim = np.broadcast_to(chain.limit, (n_ch,)).astype(float) if chain.limit is not None else np.zeros(0)
+    f_kind, f_on, f_onset, f_end, f_mask, f_value = chain.faults.kernel_arrays(B)
+    d_kind, d_par, d_time = sim.disturbance.kernel_terms()
+    code, gains, c_at = _law(sim)
+    orbit = np.stack([plant.a, plant.e, plant.mu[:, 0], plant.m[:, 0]], axis=1)
+    inputs = (gains, sim.ref["q"], sim.ref["p"], orbit, plant.J, plant.J_inv, f_value)
+    shared = (sim.k, sim.ctrl_every or 0, code, c_at, A, lim, D, n_ch, f_kind, f_on, f_onset, f_end, f_mask, d_kind,
+              d_par, d_time, sim.h, float(sim.limit), sim.record_every if record else 0)
+    run = _run(sim, n, inputs, shared)
+    if run["frozen"].all() and run["div_step"].max() + 1 < sim.k + n:
+        # the last running member diverged before the segment's end: the run loop stops
+        # stepping there, so the segment ends there too; a rerun of that many steps is exact
+        n = int(run["div_step"].max()) + 1 - sim.k
+        run = _run(sim, n, inputs, shared)
+    div_step, div_col = run["div_step"], run["div_col"]
+    # as Python: a member diverges at t + h of the step that starts at t = k h
+    diverged = [(int(b), int(div_col[b]), float(div_step[b] * sim.h + sim.h)) for b in np.flatnonzero(div_step >= 0)]
+    if not record:
+        return Segment(n, run["x"], run["frozen"], {"u_cmd": run["u_held"]}, diverged)
+    steps = np.arange(sim.k, sim.k + n)
+    return Segment(n, run["x"], run["frozen"], {"u_cmd": run["u_held"]}, diverged,
+                   steps[steps % sim.record_every == 0],
+                   recorded_aux(sim, run["rec_x"], run["rec_u"], run["rec_c"], run["rec_d"]))
+
+
+def _run(sim: "Simulation", n: int, inputs: tuple, shared: tuple) -> dict:
+    """``n`` steps of the segment from ``sim``'s current state into new arrays (``sim`` is
+    left as it was): the state, held command, frozen flags, divergences and recordings."""
+    B = sim.B
+    rec_every, n_ch = shared[-1], shared[7]
+    R = sum(1 for k in range(sim.k, sim.k + n) if k % rec_every == 0) if rec_every else 0
+    held = sim._held["u_cmd"]
+    n_d = sim.disturbance.size
+    out = {"x": np.array(sim.x, order="C"),  # a new array, as a Python step makes: callers may hold views of the old
+           "u_held": np.zeros((B, 6)) if held is None else np.array(held, dtype=float, order="C"),
+           "frozen": sim.frozen.copy(), "div_step": np.full(B, -1, dtype=np.int64),
+           "div_col": np.zeros(B, dtype=np.int64), "rec_x": np.empty((B, R, sim.x.shape[1])),
+           "rec_u": np.empty((B, R, 6)), "rec_c": np.empty((B, R, n_ch)), "rec_d": np.empty((B, R, n_d))}
+    per_member = (out["x"], *inputs, out["frozen"], out["u_held"], out["rec_x"], out["rec_u"], out["rec_c"],
+                  out["rec_d"], out["div_step"], out["div_col"])
+    run_split(_segment, B, B * n >= _SPLIT_WORK, per_member, (n, *shared))
+    return out
+
+
+def recorded_aux(sim: "Simulation", X: np.ndarray, U: np.ndarray, C: np.ndarray, Dist: np.ndarray) -> dict:
+    """The stage-1 signals of compiled recordings, as :meth:`Simulation._deriv` builds them:
+    states ``X`` (B, R, n_x), commands ``U``, delivered channels ``C`` and disturbances
+    ``Dist`` on a time axis after the member axis (no observer, sensor model or lag)."""
+    plant_s, _, _, ctrl_s = sim._split(X)
+    truth = sim.plant.truth(plant_s)
+    return {"truth": truth, "meas": dict(truth), "est": {}, "command": U, "delivered": C,
+            "before_faults": sim.chain.channels(U), "u_plant": sim.chain.to_plant(C), "disturbance": Dist,
+            "controller_states": ctrl_s[sim.active]}
+
+
+def _segment(x, gains, q_ref, p_ref, orbit, J, J_inv, f_value, frozen, u_held, rec_x, rec_u, rec_c, rec_d, div_step,
+             div_col, n, k0, ctrl_every, law, c_at, A, lim, D, n_ch, f_kind, f_on, f_onset, f_end, f_mask, d_kind,
+             d_par, d_time, h, limit, rec_every) -> None:
+    """Call :func:`relative_pose_segment` with its one signature: C-contiguous float64 arrays
+    (the outputs are written in place and made so by the caller), boolean ``frozen``, int64
+    index arrays, Python ints and floats (see :func:`sim_core.loops.rigid_spacecraft._segment`
+    for why one signature)."""
+    f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    i64 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
+    relative_pose_segment(
+        x, int(n), int(k0), int(ctrl_every), int(law), i64(c_at), f(gains), f(q_ref), f(p_ref), f(orbit), f(A), f(lim),
+        f(D), int(n_ch), f(J), f(J_inv), f(f_kind), f(f_on), f(f_onset), f(f_end), f(f_mask), f(f_value), i64(d_kind),
+        f(d_par), f(d_time), float(h), float(limit), frozen, u_held, int(rec_every), rec_x, rec_u, rec_c, rec_d,
+        div_step, div_col)
+
+
+def warm() -> None:
+    """Compile (or load) the segment kernel by calling it once on one member near the leader."""
+    x = np.zeros((1, 20))
+    x[0, 0] = 1.0
+    x[0, 4] = 10.0
+    e3 = np.eye(3)[None]
+    g = np.concatenate([[0.7, 0.01, 0.03, 3, 3, 2, 2, 0.5, 1e-3, 1e-3, 0.01, 1e-6, 300.0], np.eye(3).ravel()])[None]
+    _segment(x, g, x[:, :4].copy(), np.zeros((1, 3)), np.array([[7e6, 0.01, 3.986e14, 300.0]]), e3, e3,
+             np.zeros((1, 0, 6)), np.zeros(1, dtype=bool), np.zeros((1, 6)), np.empty((1, 1, 20)),
+             np.empty((1, 1, 6)), np.empty((1, 1, 6)), np.empty((1, 1, 6)), np.full(1, -1, dtype=np.int64),
+             np.zeros(1, dtype=np.int64), 1, 0, 0, DFF, np.array([14, -1]), np.zeros((0, 0)), np.ones(6),
+             np.zeros((0, 0)), 6, np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros((0, 6)),
+             np.zeros(0, dtype=np.int64), np.zeros((0, 3, 1, 6)), np.zeros((0, 2)), 0.05, 1e12, 1)
+
+
+@kernel
+def _law_into(law, xs, dx, c_at, cmd, qr, pr, g, orb, out, S):
+    """The active law at state ``xs``: its command into ``out`` when ``cmd``, its state rates
+    into the derivative ``dx`` (the laws with states compute both in one call)."""
+    s1, s2, zero6, W, Y, C = S
+    q, p, w, v, nu = xs[0:4], xs[4:7], xs[7:10], xs[10:13], xs[13]
+    a, e, mu = orb[0], orb[1], orb[2]
+    if law == POSE_PD:
+        if cmd:
+            pose_pd_into(q, p, w, v, qr, pr, g[0], g[1], g[2], g[3], out, W[0], W[1])
+    elif law == DFF:
+        rho = xs[c_at[0]:c_at[0] + 6] if c_at[0] >= 0 else zero6
+        drho = dx[c_at[0]:c_at[0] + 6] if c_at[0] >= 0 else W[5]  # W[0:5] is dff_into's scratch
+        dff_into(q, p, w, v, nu, qr, pr, rho, g[0:13], g[13:22].reshape((3, 3)), a, e, mu, out, s1, s2, drho,
+                 W[0:5, 0:4], C)
+    else:
+        adt_into(q, p, w, v, nu, qr, pr, xs[c_at[0]:c_at[0] + 7], xs[c_at[1]:c_at[1] + 6], g[0:13], g[13:19], a, e,
+                 mu, out, s1, s2, dx[c_at[0]:c_at[0] + 7], dx[c_at[1]:c_at[1] + 6], W[0:4, 0:4], Y, C)
+
+
+@kernel
+def _derivative(xs, dx, u, t, cmd, b, cfg, P, Wk):
+    """ẋ of one member at state ``xs`` into ``dx`` under the wrench ``u`` (computed into ``u``
+    first when ``cmd``), the delivered channels into ``Wk[0]`` and the disturbance into
+    ``Wk[1]``. Mirrors :meth:`Simulation._deriv`; the arguments come grouped in tuples (an
+    inlined call with more than 30 arguments does not compile)."""
+    law, c_at, n_ch = cfg
+    g, qr, pr, orb, J, Ji, A, lim, D, on, f_kind, f_mask, f_val, d_kind, d_par, d_time, S = P
+    ch, d, v6, dem, up, u_scr, F, T, C = Wk
+    for i in range(dx.shape[0]):
+        dx[i] = 0.0  # states of an inactive law stay where they are
+    _law_into(law, xs, dx, c_at, cmd, qr, pr, g, orb, u if cmd else u_scr, S)
+    for i in range(n_ch):  # ActuatorChain.channels: sat(A u)
+        if A.shape[0] > 0:
+            c = 0.0
+            for k in range(6):
+                c += A[i, k] * u[k]
+        else:
+            c = u[i]
+        dem[i] = clip_scalar(c, lim[i]) if lim.shape[0] > 0 else c
+    faults_into(dem, f_kind, on, f_mask, f_val, ch)
+    disturbance_into(d_kind, d_par, d_time, b, t, d, v6)
+    for i in range(6):  # ActuatorChain.to_plant: D τ_f
+        if D.shape[0] > 0:
+            s = 0.0
+            for k in range(n_ch):
+                s += D[i, k] * ch[k]
+            up[i] = s
+        else:
+            up[i] = ch[i]
+    dx[13] = relative_pose_derivative_into(xs[0:4], xs[4:7], xs[7:10], xs[10:13], xs[13], up, d, orb[0], orb[1],
+                                           orb[2], orb[3], J, Ji, dx[0:4], dx[4:7], dx[7:10], dx[10:13], F, T, C)
+
+
+@kernel
+def relative_pose_segment(x, n, k0, ctrl_every, law, c_at, gains, q_ref, p_ref, orbit, A, lim, D, n_ch, J, J_inv,
+                          f_kind, f_on, f_onset, f_end, f_mask, f_value, d_kind, d_par, d_time, h, limit, frozen,
+                          u_held, rec_every, rec_x, rec_u, rec_c, rec_d, div_step, div_col):
+    """``n`` RK4 steps from step ``k0`` for every member of ``x`` (B, n_x), in place. Views
+    are taken outside the step loop: a slice in the loop costs more than the step's math."""
+    B, NX = x.shape[0], x.shape[1]
+    NF = f_kind.shape[0]
+    n_d = rec_d.shape[2]
+    xs = np.empty(NX)
+    xn = np.empty(NX)
+    ks = np.empty((4, NX))
+    k1, k2, k3, k4 = ks[0], ks[1], ks[2], ks[3]
+    u = np.empty(6)
+    on = np.zeros(max(NF, 1))
+    S = (np.empty(3), np.empty(3), np.zeros(6), np.empty((6, 6)), np.empty((10, 3)), np.empty((3, 3)))
+    Wk = (np.empty(max(n_ch, 1)), np.empty(n_d), np.empty(n_d), np.empty(max(n_ch, 1)), np.empty(6), np.empty(6),
+          np.empty(3), np.empty(3), np.empty((3, 3)))
+    ch, d = Wk[0], Wk[1]
+    qn = xn[0:4]
+    cfg = (law, c_at, n_ch)
+    sampled = ctrl_every > 0
+    half = 0.5 * h
+    sixth = h / 6.0
+    for b in range(B):
+        xb = x[b]
+        P = (gains[b], q_ref[b], p_ref[b], orbit[b], J[b], J_inv[b], A, lim, D, on, f_kind, f_mask, f_value[b], d_kind,
+             d_par, d_time, S)
+        us = u_held[b] if sampled else u
+        r = 0
+        for j in range(n):
+            k = k0 + j
+            t = k * h
+            for m in range(NF):  # FaultSet.active at the step's start
+                on[m] = 1.0 if f_on[m] != 0.0 and f_onset[m] <= t < f_end[m] else 0.0
+            for s in range(4):  # RK4 (same stage order and sums as sim_core.integrators.rk4)
+                if s == 0:
+                    for i in range(NX):
+                        xs[i] = xb[i]
+                elif s < 3:
+                    kp = ks[s - 1]
+                    for i in range(NX):
+                        xs[i] = xb[i] + half * kp[i]
+                else:
+                    for i in range(NX):
+                        xs[i] = xb[i] + h * k3[i]
+                ts = t if s == 0 else (t + half if s < 3 else t + h)
+                _derivative(xs, ks[s], us, ts, not sampled or (s == 0 and k % ctrl_every == 0), b, cfg, P, Wk)
+                if s == 0:
+                    if rec_every > 0 and k % rec_every == 0:
+                        for i in range(NX):
+                            rec_x[b, r, i] = xb[i]
+                        for i in range(6):
+                            rec_u[b, r, i] = us[i]
+                        for i in range(n_d):
+                            rec_d[b, r, i] = d[i]
+                        for i in range(n_ch):
+                            rec_c[b, r, i] = ch[i]
+                        r += 1
+                    if frozen[b]:
+                        break
+            if frozen[b]:
+                continue
+            for i in range(NX):
+                xn[i] = xb[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
+            quat_normalize_into(qn, qn)
+            bad = first_out_of_range(xn, NX, limit)
+            if bad >= 0:
+                frozen[b] = True
+                div_step[b] = k
+                div_col[b] = bad
+                continue
+            for i in range(NX):
+                xb[i] = xn[i]
