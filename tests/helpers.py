@@ -143,3 +143,34 @@ def assert_same_run(a, b, tol):
         np.testing.assert_allclose(a.metrics[k], b.metrics[k], rtol=0, atol=tol, err_msg=k)
     assert [m.__dict__ for m in a.members] == [m.__dict__ for m in b.members]
     assert [(round(t, 9), p, v) for t, p, v in a.events] == [(round(t, 9), p, v) for t, p, v in b.events]
+
+
+def bundled_cases(entries) -> list:
+    """``pytest.param(scenario id, variant)`` for every bundled scenario in ``entries`` and
+    each of its variants (None: the scenario as written)."""
+    import pytest
+
+    from sim_core.scenario import read_document
+
+    out = []
+    for e in entries:
+        doc = read_document(e.path)
+        out += [pytest.param(e.id, v, id=f"{e.id}[{v}]") for v in [None] + sorted(doc.get("variants") or {})]
+    return out
+
+
+def assert_every_case_runs_in(entries, loop, at_least: int) -> None:
+    """Every scenario of ``entries``, every variant and every controller option it can switch
+    to runs compiled, by ``loop`` (None: by any loop); and there are at least ``at_least`` cases."""
+    from sim_core import catalog, compiled_loop
+    from sim_core.scenario import read_document, variant_document
+    from sim_core.simulation import Simulation
+
+    cases = bundled_cases(entries)
+    for sid, v in (c.values for c in cases):
+        sim = Simulation.from_document(variant_document(read_document(catalog.resolve(sid)), v))
+        for name in sim.controllers:
+            sim.set_switch("controller", name)
+            assert compiled_loop.not_covered(sim) is None, (sid, v, name, compiled_loop.not_covered(sim))
+            assert loop is None or compiled_loop.loop_for(sim) is loop, (sid, v, name)
+    assert len(cases) >= at_least

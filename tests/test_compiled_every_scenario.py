@@ -1,7 +1,8 @@
 """Every bundled scenario and variant, run by the path the lab picks (a compiled loop where
 one covers it) against the Python-stepped loop on the same kernels, for a few dozen steps
-with dispersed members: the same recordings, metrics and statuses. A scenario no loop
-covers must say why in its run's summary."""
+with dispersed members: the same recordings, metrics and statuses. Every bundled case is
+covered, with every controller option it can switch to; a composition no loop covers (a
+user's) must say why in its run's summary."""
 
 import numpy as np
 import pytest
@@ -9,6 +10,7 @@ import pytest
 from sim_core import catalog, compiled_loop
 from sim_core.scenario import apply_overrides, read_document, variant_document
 from sim_core.simulation import Simulation
+from tests.helpers import assert_every_case_runs_in
 
 STEPS = 40
 
@@ -48,3 +50,9 @@ def test_compiled_path_agrees_with_python(sid, variant):
     for k in slow.metrics:
         np.testing.assert_allclose(fast.metrics[k], slow.metrics[k], rtol=1e-9, atol=1e-10, err_msg=k)
     assert [m.__dict__ for m in fast.members] == [m.__dict__ for m in slow.members]
+
+
+def test_every_bundled_case_and_controller_option_runs_compiled():
+    from sim_core.catalog import entries
+
+    assert_every_case_runs_in(entries(), None, 94)

@@ -18,18 +18,11 @@ from sim_core.loops import fault_tolerant_spacecraft
 from sim_core.math import quat_error
 from sim_core.scenario import apply_overrides, read_document, variant_document
 from sim_core.simulation import Simulation
-from tests.helpers import assert_same_run, compiled_and_python
+from tests.helpers import assert_every_case_runs_in, assert_same_run, bundled_cases, compiled_and_python
 
 TOL = 1e-9
 HU = [e for e in catalog.entries() if e.id.startswith("hu2011/") or e.id == "mehrabian2015/single_sc"]
 PAST_ONSET = {"integrator.duration": 7.0}
-
-
-def _variants():
-    for e in HU:
-        doc = read_document(e.path)
-        for v in [None] + sorted(doc.get("variants") or {}):
-            yield pytest.param(e.id, v, id=f"{e.id}[{v}]")
 
 
 def _doc(sid, variant=None, **over):
@@ -38,20 +31,10 @@ def _doc(sid, variant=None, **over):
 
 
 def test_every_hu2011_and_single_spacecraft_scenario_variant_and_controller_option_is_covered():
-    n = 0
-    for e in HU:
-        doc = read_document(e.path)
-        for v in [None] + sorted(doc.get("variants") or {}):
-            sim = Simulation.from_document(variant_document(doc, v))
-            for name in sim.controllers:
-                sim.set_switch("controller", name)
-                assert compiled_loop.not_covered(sim) is None, (e.id, v, name, compiled_loop.not_covered(sim))
-                assert compiled_loop.loop_for(sim) is fault_tolerant_spacecraft
-            n += 1
-    assert n >= 34
+    assert_every_case_runs_in(HU, fault_tolerant_spacecraft, 34)
 
 
-@pytest.mark.parametrize("sid, variant", list(_variants()))
+@pytest.mark.parametrize("sid, variant", bundled_cases(HU))
 def test_variant_matches_python_loop(sid, variant):
     doc = _doc(sid, variant)
     doc["dispersions"] = [{"path": "plant.initial.omega", "distribution": "normal", "std": 0.01}]
@@ -62,9 +45,9 @@ def test_variant_matches_python_loop(sid, variant):
 
 
 def test_every_fault_kind_step_and_ramp_disturbances_and_sampled_control(scenario_doc):
-    """Four fault kinds on overlapping channels of the four thrusters, with onsets and an end, members with their
-    own fault values, step and ramp disturbance terms, a saturation that binds and a
-    sampled law."""
+    """Four fault kinds on overlapping channels of the four thrusters, with onsets and an
+    end, members with their own fault values, step and ramp disturbance terms, a saturation
+    that binds and a sampled law."""
     doc = apply_overrides(scenario_doc("hu2011/normal"), {
         **PAST_ONSET, "integrator.control_period": 0.05, "actuators.saturation": 2.0,
         "faults": [{"name": "weak", "kind": "loss_of_effectiveness", "channels": [0, 1], "value": [0.4, 0.7],

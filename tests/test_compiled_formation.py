@@ -17,35 +17,18 @@ from sim_core.loops import spacecraft_formation
 from sim_core.math import quat_conjugate, quat_error, quat_kinematics, quat_multiply, quat_normalize, quat_rotate
 from sim_core.scenario import apply_overrides, read_document, variant_document
 from sim_core.simulation import Simulation
-from tests.helpers import assert_same_run, compiled_and_python
+from tests.helpers import assert_every_case_runs_in, assert_same_run, bundled_cases, compiled_and_python
 
 TOL = 1e-9
 FORMATIONS = [e for e in catalog.entries() if read_document(e.path).get("plant", {}).get("kind") == "formation"]
 SHORT = {"integrator.duration": 12.0}
 
 
-def _variants():
-    for e in FORMATIONS:
-        doc = read_document(e.path)
-        for v in [None] + sorted(doc.get("variants") or {}):
-            yield pytest.param(e.id, v, id=f"{e.id}[{v}]")
-
-
 def test_every_formation_scenario_variant_and_controller_option_is_covered():
-    n = 0
-    for e in FORMATIONS:
-        doc = read_document(e.path)
-        for v in [None] + sorted(doc.get("variants") or {}):
-            sim = Simulation.from_document(variant_document(doc, v))
-            for name in sim.controllers:
-                sim.set_switch("controller", name)
-                assert compiled_loop.not_covered(sim) is None, (e.id, v, name, compiled_loop.not_covered(sim))
-                assert compiled_loop.loop_for(sim) is spacecraft_formation
-            n += 1
-    assert n >= 13
+    assert_every_case_runs_in(FORMATIONS, spacecraft_formation, 13)
 
 
-@pytest.mark.parametrize("sid, variant", list(_variants()))
+@pytest.mark.parametrize("sid, variant", bundled_cases(FORMATIONS))
 def test_formation_variant_matches_python_loop(sid, variant):
     doc = apply_overrides(variant_document(read_document(catalog.resolve(sid)), variant), SHORT)
     members = 3

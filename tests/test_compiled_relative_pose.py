@@ -16,35 +16,18 @@ from sim_core.math.rotation import skew
 from sim_core.plants.relative_pose import _natural_wrench
 from sim_core.scenario import apply_overrides, read_document, variant_document
 from sim_core.simulation import Simulation
-from tests.helpers import assert_same_run, compiled_and_python
+from tests.helpers import assert_every_case_runs_in, assert_same_run, bundled_cases, compiled_and_python
 
 TOL = 1e-9
 POSE = [e for e in catalog.entries() if read_document(e.path).get("plant", {}).get("kind") == "relative_pose"]
 SHORT = {"integrator.duration": 30.0}
 
 
-def _variants():
-    for e in POSE:
-        doc = read_document(e.path)
-        for v in [None] + sorted(doc.get("variants") or {}):
-            yield pytest.param(e.id, v, id=f"{e.id}[{v}]")
-
-
 def test_every_relative_pose_scenario_variant_and_controller_option_is_covered():
-    n = 0
-    for e in POSE:
-        doc = read_document(e.path)
-        for v in [None] + sorted(doc.get("variants") or {}):
-            sim = Simulation.from_document(variant_document(doc, v))
-            for name in sim.controllers:
-                sim.set_switch("controller", name)
-                assert compiled_loop.not_covered(sim) is None, (e.id, v, name, compiled_loop.not_covered(sim))
-                assert compiled_loop.loop_for(sim) is relative_pose
-            n += 1
-    assert n >= 5
+    assert_every_case_runs_in(POSE, relative_pose, 5)
 
 
-@pytest.mark.parametrize("sid, variant", list(_variants()))
+@pytest.mark.parametrize("sid, variant", bundled_cases(POSE))
 def test_relative_pose_variant_matches_python_loop(sid, variant):
     doc = apply_overrides(variant_document(read_document(catalog.resolve(sid)), variant), SHORT)
     doc["dispersions"] = [{"path": "plant.initial.p", "distribution": "normal", "std": 2.0}]

@@ -23,8 +23,37 @@ from pydantic import BaseModel, Field
 from sim_core.actuators.faults import FaultSet
 from sim_core.actuators.thrusters import SquareCantedThrusters
 from sim_core.math import saturate
-from sim_core.math.functions import matvec
+from sim_core.math.compiled import kernel
+from sim_core.math.functions import clip_scalar, matvec
 from sim_core.types import Matrix, NonNegFloat, PosFloat
+
+
+@kernel
+def channels_into(u, A, lim, out):
+    """One member's channel demand ``sat(A u)`` into ``out`` (:meth:`ActuatorChain.channels`;
+    ``A`` with no rows: identity, ``lim`` empty: no saturation)."""
+    for i in range(out.shape[0]):
+        if A.shape[0] > 0:
+            c = 0.0
+            for j in range(u.shape[0]):
+                c += A[i, j] * u[j]
+        else:
+            c = u[i]
+        out[i] = clip_scalar(c, lim[i]) if lim.shape[0] > 0 else c
+
+
+@kernel
+def to_plant_into(tau, D, out):
+    """One member's plant input ``D τ_f`` into ``out`` (:meth:`ActuatorChain.to_plant`; ``D``
+    with no rows: identity)."""
+    for i in range(out.shape[0]):
+        if D.shape[0] > 0:
+            s = 0.0
+            for j in range(tau.shape[0]):
+                s += D[i, j] * tau[j]
+            out[i] = s
+        else:
+            out[i] = tau[i]
 
 
 class ActuatorParams(BaseModel):

@@ -10,8 +10,9 @@ kernels::
     x⁺    = RK4(x, h), q⁺ ← unit, divergence check (the member freezes, as in Python)
 
 At every recording step the loop writes the state, the stage-1 command, the delivered
-channels and the disturbance; :func:`recorded_aux` rebuilds the other stage-1 signals from
-them with the components' batched functions.
+channels and the disturbance; :func:`sim_core.loops.segment_runs.recorded_aux` rebuilds the
+other stage-1 signals from them with the components' batched functions. The
+plant-independent parts of the step are :mod:`sim_core.loops.rk4_steps`.
 
 Covered: the relative_pose plant; the active law one of :data:`LAWS` (DFF with its adaptive
 estimates, the ADF stand-in, the ADT stand-in with its estimates, the pose PD; an inactive
@@ -27,18 +28,17 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from sim_core.actuators.chain import channels_into, to_plant_into
 from sim_core.actuators.faults import faults_into
 from sim_core.controllers.adt_standin import adt_into
 from sim_core.controllers.dual_quaternion_fault_tolerant import dff_into
 from sim_core.controllers.pose_pd import pose_pd_into
 from sim_core.disturbances.time_functions import disturbance_into
 from sim_core.math.compiled import kernel
-from sim_core.math.functions import clip_scalar
-from sim_core.math.quaternion import quat_normalize_into
 from sim_core.plants.relative_pose import relative_pose_derivative_into
 from sim_core.loops import Segment
-from sim_core.loops.divergence import first_out_of_range
-from sim_core.loops.member_split import run_split
+from sim_core.loops.rk4_steps import faults_on_into, record_into, stage_state_into, step_end
+from sim_core.loops.segment_runs import composition_reason, run_kernel, segment_of
 
 if TYPE_CHECKING:
     from sim_core.simulation import Simulation
@@ -56,20 +56,7 @@ _SPLIT_WORK = 2048
 
 def not_covered(sim: "Simulation") -> str | None:
     """Why ``sim`` in its current switch state cannot run compiled (None: it can)."""
-    if sim.method != "rk4":
-        return f"integrator {sim.method}"
-    law = sim.controllers[sim.active]
-    if law.kind not in LAWS:
-        return f"controller {law.kind}"
-    if sim.observer is not None:
-        return "an observer"
-    if sim.att_noise is not None or sim.gyro is not None:
-        return "a sensor model"
-    if sim.chain.T > 0:
-        return "an actuator lag"
-    if sim.disturbance.kernel_terms() is None:
-        return "a disturbance term without a kernel"
-    return None
+    return composition_reason(sim, LAWS)
 
 
 def _law(sim: "Simulation") -> tuple[int, np.ndarray, np.ndarray]:
@@ -94,7 +81,7 @@ def _law(sim: "Simulation") -> tuple[int, np.ndarray, np.ndarray]:
 
 def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
-    indices and their stage-1 signals (:func:`recorded_aux`)."""
+    indices and their stage-1 signals."""
     B, plant, chain = sim.B, sim.plant, sim.chain
     n_ch = chain.channel_shape[-1]
     A = chain.A if chain.A is not None else np.zeros((0, 0))
@@ -107,51 +94,9 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     inputs = (gains, sim.ref["q"], sim.ref["p"], orbit, plant.J, plant.J_inv, f_value)
     shared = (sim.k, sim.ctrl_every or 0, code, c_at, A, lim, D, n_ch, f_kind, f_on, f_onset, f_end, f_mask, d_kind,
               d_par, d_time, sim.h, float(sim.limit), sim.record_every if record else 0)
-    run = _run(sim, n, inputs, shared)
-    if run["frozen"].all() and run["div_step"].max() + 1 < sim.k + n:
-        # the last running member diverged before the segment's end: the run loop stops
-        # stepping there, so the segment ends there too; a rerun of that many steps is exact
-        n = int(run["div_step"].max()) + 1 - sim.k
-        run = _run(sim, n, inputs, shared)
-    div_step, div_col = run["div_step"], run["div_col"]
-    # as Python: a member diverges at t + h of the step that starts at t = k h
-    diverged = [(int(b), int(div_col[b]), float(div_step[b] * sim.h + sim.h)) for b in np.flatnonzero(div_step >= 0)]
-    if not record:
-        return Segment(n, run["x"], run["frozen"], {"u_cmd": run["u_held"]}, diverged)
-    steps = np.arange(sim.k, sim.k + n)
-    return Segment(n, run["x"], run["frozen"], {"u_cmd": run["u_held"]}, diverged,
-                   steps[steps % sim.record_every == 0],
-                   recorded_aux(sim, run["rec_x"], run["rec_u"], run["rec_c"], run["rec_d"]))
-
-
-def _run(sim: "Simulation", n: int, inputs: tuple, shared: tuple) -> dict:
-    """``n`` steps of the segment from ``sim``'s current state into new arrays (``sim`` is
-    left as it was): the state, held command, frozen flags, divergences and recordings."""
-    B = sim.B
-    rec_every, n_ch = shared[-1], shared[7]
-    R = sum(1 for k in range(sim.k, sim.k + n) if k % rec_every == 0) if rec_every else 0
-    held = sim._held["u_cmd"]
-    n_d = sim.disturbance.size
-    out = {"x": np.array(sim.x, order="C"),  # a new array, as a Python step makes: callers may hold views of the old
-           "u_held": np.zeros((B, 6)) if held is None else np.array(held, dtype=float, order="C"),
-           "frozen": sim.frozen.copy(), "div_step": np.full(B, -1, dtype=np.int64),
-           "div_col": np.zeros(B, dtype=np.int64), "rec_x": np.empty((B, R, sim.x.shape[1])),
-           "rec_u": np.empty((B, R, 6)), "rec_c": np.empty((B, R, n_ch)), "rec_d": np.empty((B, R, n_d))}
-    per_member = (out["x"], *inputs, out["frozen"], out["u_held"], out["rec_x"], out["rec_u"], out["rec_c"],
-                  out["rec_d"], out["div_step"], out["div_col"])
-    run_split(_segment, B, B * n >= _SPLIT_WORK, per_member, (n, *shared))
-    return out
-
-
-def recorded_aux(sim: "Simulation", X: np.ndarray, U: np.ndarray, C: np.ndarray, Dist: np.ndarray) -> dict:
-    """The stage-1 signals of compiled recordings, as :meth:`Simulation._deriv` builds them:
-    states ``X`` (B, R, n_x), commands ``U``, delivered channels ``C`` and disturbances
-    ``Dist`` on a time axis after the member axis (no observer, sensor model or lag)."""
-    plant_s, _, _, ctrl_s = sim._split(X)
-    truth = sim.plant.truth(plant_s)
-    return {"truth": truth, "meas": dict(truth), "est": {}, "command": U, "delivered": C,
-            "before_faults": sim.chain.channels(U), "u_plant": sim.chain.to_plant(C), "disturbance": Dist,
-            "controller_states": ctrl_s[sim.active]}
+    run = lambda m: run_kernel(sim, m, _segment, inputs, shared, (6,), n_ch, sim.disturbance.size,  # noqa: E731
+                               _SPLIT_WORK)
+    return segment_of(sim, n, record, run)
 
 
 def _segment(x, gains, q_ref, p_ref, orbit, J, J_inv, f_value, frozen, u_held, rec_x, rec_u, rec_c, rec_d, div_step,
@@ -217,24 +162,10 @@ def _derivative(xs, dx, u, t, cmd, b, cfg, P, Wk):
     for i in range(dx.shape[0]):
         dx[i] = 0.0  # states of an inactive law stay where they are
     _law_into(law, xs, dx, c_at, cmd, qr, pr, g, orb, u if cmd else u_scr, S)
-    for i in range(n_ch):  # ActuatorChain.channels: sat(A u)
-        if A.shape[0] > 0:
-            c = 0.0
-            for k in range(6):
-                c += A[i, k] * u[k]
-        else:
-            c = u[i]
-        dem[i] = clip_scalar(c, lim[i]) if lim.shape[0] > 0 else c
-    faults_into(dem, f_kind, on, f_mask, f_val, ch)
+    channels_into(u, A, lim, dem[0:n_ch])
+    faults_into(dem[0:n_ch], f_kind, on, f_mask, f_val, ch[0:n_ch])
     disturbance_into(d_kind, d_par, d_time, b, t, d, v6)
-    for i in range(6):  # ActuatorChain.to_plant: D τ_f
-        if D.shape[0] > 0:
-            s = 0.0
-            for k in range(n_ch):
-                s += D[i, k] * ch[k]
-            up[i] = s
-        else:
-            up[i] = ch[i]
+    to_plant_into(ch[0:n_ch], D, up)
     dx[13] = relative_pose_derivative_into(xs[0:4], xs[4:7], xs[7:10], xs[10:13], xs[13], up, d, orb[0], orb[1],
                                            orb[2], orb[3], J, Ji, dx[0:4], dx[4:7], dx[7:10], dx[10:13], F, T, C)
 
@@ -246,23 +177,19 @@ def relative_pose_segment(x, n, k0, ctrl_every, law, c_at, gains, q_ref, p_ref, 
     """``n`` RK4 steps from step ``k0`` for every member of ``x`` (B, n_x), in place. Views
     are taken outside the step loop: a slice in the loop costs more than the step's math."""
     B, NX = x.shape[0], x.shape[1]
-    NF = f_kind.shape[0]
     n_d = rec_d.shape[2]
     xs = np.empty(NX)
     xn = np.empty(NX)
     ks = np.empty((4, NX))
-    k1, k2, k3, k4 = ks[0], ks[1], ks[2], ks[3]
     u = np.empty(6)
-    on = np.zeros(max(NF, 1))
+    on = np.zeros(max(f_kind.shape[0], 1))
     S = (np.empty(3), np.empty(3), np.zeros(6), np.empty((6, 6)), np.empty((10, 3)), np.empty((3, 3)))
     Wk = (np.empty(max(n_ch, 1)), np.empty(n_d), np.empty(n_d), np.empty(max(n_ch, 1)), np.empty(6), np.empty(6),
           np.empty(3), np.empty(3), np.empty((3, 3)))
     ch, d = Wk[0], Wk[1]
-    qn = xn[0:4]
+    q_at = np.zeros(1, dtype=np.int64)
     cfg = (law, c_at, n_ch)
     sampled = ctrl_every > 0
-    half = 0.5 * h
-    sixth = h / 6.0
     for b in range(B):
         xb = x[b]
         P = (gains[b], q_ref[b], p_ref[b], orbit[b], J[b], J_inv[b], A, lim, D, on, f_kind, f_mask, f_value[b], d_kind,
@@ -272,44 +199,20 @@ def relative_pose_segment(x, n, k0, ctrl_every, law, c_at, gains, q_ref, p_ref, 
         for j in range(n):
             k = k0 + j
             t = k * h
-            for m in range(NF):  # FaultSet.active at the step's start
-                on[m] = 1.0 if f_on[m] != 0.0 and f_onset[m] <= t < f_end[m] else 0.0
-            for s in range(4):  # RK4 (same stage order and sums as sim_core.integrators.rk4)
-                if s == 0:
-                    for i in range(NX):
-                        xs[i] = xb[i]
-                elif s < 3:
-                    kp = ks[s - 1]
-                    for i in range(NX):
-                        xs[i] = xb[i] + half * kp[i]
-                else:
-                    for i in range(NX):
-                        xs[i] = xb[i] + h * k3[i]
-                ts = t if s == 0 else (t + half if s < 3 else t + h)
+            faults_on_into(on, f_on, f_onset, f_end, t)
+            for s in range(4):
+                ts = t + stage_state_into(xs, xb, ks, s, h)
                 _derivative(xs, ks[s], us, ts, not sampled or (s == 0 and k % ctrl_every == 0), b, cfg, P, Wk)
                 if s == 0:
                     if rec_every > 0 and k % rec_every == 0:
-                        for i in range(NX):
-                            rec_x[b, r, i] = xb[i]
-                        for i in range(6):
-                            rec_u[b, r, i] = us[i]
-                        for i in range(n_d):
-                            rec_d[b, r, i] = d[i]
-                        for i in range(n_ch):
-                            rec_c[b, r, i] = ch[i]
+                        record_into(rec_x[b, r], rec_u[b, r], rec_c[b, r], rec_d[b, r], xb, us, ch, d)
                         r += 1
                     if frozen[b]:
                         break
             if frozen[b]:
                 continue
-            for i in range(NX):
-                xn[i] = xb[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
-            quat_normalize_into(qn, qn)
-            bad = first_out_of_range(xn, NX, limit)
+            bad = step_end(xb, xn, ks, h, q_at, limit)
             if bad >= 0:
                 frozen[b] = True
                 div_step[b] = k
                 div_col[b] = bad
-                continue
-            for i in range(NX):
-                xb[i] = xn[i]

@@ -13,8 +13,9 @@ kernels::
 The graph (adjacency ``A`` and reference access ``b``) is read from the plant at the start of
 every segment, so a link switched live acts from the next step, as in Python. At every
 recording step the loop writes the state, the stage-1 command, the delivered channels and the
-disturbance; :func:`recorded_aux` rebuilds the other stage-1 signals from them with the
-components' batched functions.
+disturbance; :func:`sim_core.loops.segment_runs.recorded_aux` rebuilds the other stage-1
+signals from them with the components' batched functions. The plant-independent parts of the
+step are :mod:`sim_core.loops.rk4_steps`.
 
 Covered: the formation plant; the active law one of :data:`LAWS` (with its states; an
 inactive law's states stay where they are, as in Python); allocation, saturation and
@@ -30,18 +31,17 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from sim_core.actuators.chain import channels_into, to_plant_into
 from sim_core.actuators.faults import faults_into
 from sim_core.controllers.consensus_pd import consensus_pd_into
 from sim_core.controllers.distributed_sync import distributed_sync_into
 from sim_core.controllers.tayebi_standin import abdessameud_tayebi_into
 from sim_core.disturbances.time_functions import disturbance_into
 from sim_core.math.compiled import kernel
-from sim_core.math.functions import clip_scalar
-from sim_core.math.quaternion import quat_normalize_into
 from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
 from sim_core.loops import Segment
-from sim_core.loops.divergence import first_out_of_range
-from sim_core.loops.member_split import run_split
+from sim_core.loops.rk4_steps import faults_on_into, record_into, stage_state_into, step_end
+from sim_core.loops.segment_runs import composition_reason, run_kernel, segment_of
 
 if TYPE_CHECKING:
     from sim_core.simulation import Simulation
@@ -61,21 +61,11 @@ _SPLIT_WORK = 1024
 
 def not_covered(sim: "Simulation") -> str | None:
     """Why ``sim`` in its current switch state cannot run compiled (None: it can)."""
-    if sim.method != "rk4":
-        return f"integrator {sim.method}"
-    law = sim.controllers[sim.active]
-    if law.kind not in LAWS:
-        return f"controller {law.kind}"
-    if sim.observer is not None:
-        return "an observer"
-    if sim.att_noise is not None or sim.gyro is not None:
-        return "a sensor model"
-    if sim.chain.T > 0:
-        return "an actuator lag"
+    why = composition_reason(sim, LAWS)
+    if why is not None:
+        return why
     if sim.disturbance.size != 3:
         return "a disturbance that is not a body torque"
-    if sim.disturbance.kernel_terms() is None:
-        return "a disturbance term without a kernel"
     return None
 
 
@@ -95,7 +85,7 @@ def _law(sim: "Simulation") -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
 
 def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
-    indices and their stage-1 signals (:func:`recorded_aux`)."""
+    indices and their stage-1 signals."""
     B, plant, chain = sim.B, sim.plant, sim.chain
     n_ch = chain.channel_shape[-1]
     A = chain.A if chain.A is not None else np.zeros((0, 0))
@@ -108,52 +98,9 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
               f_value)
     shared = (sim.k, sim.ctrl_every or 0, code, flags, c_at, A, lim, D, n_ch, f_kind, f_on, f_onset, f_end, f_mask,
               d_kind, d_par, d_time, sim.h, float(sim.limit), sim.record_every if record else 0)
-    run = _run(sim, n, inputs, shared)
-    if run["frozen"].all() and run["div_step"].max() + 1 < sim.k + n:
-        # the last running member diverged before the segment's end: the run loop stops
-        # stepping there, so the segment ends there too; a rerun of that many steps is exact
-        n = int(run["div_step"].max()) + 1 - sim.k
-        run = _run(sim, n, inputs, shared)
-    div_step, div_col = run["div_step"], run["div_col"]
-    # as Python: a member diverges at t + h of the step that starts at t = k h
-    diverged = [(int(b), int(div_col[b]), float(div_step[b] * sim.h + sim.h)) for b in np.flatnonzero(div_step >= 0)]
-    if not record:
-        return Segment(n, run["x"], run["frozen"], {"u_cmd": run["u_held"]}, diverged)
-    steps = np.arange(sim.k, sim.k + n)
-    return Segment(n, run["x"], run["frozen"], {"u_cmd": run["u_held"]}, diverged,
-                   steps[steps % sim.record_every == 0],
-                   recorded_aux(sim, run["rec_x"], run["rec_u"], run["rec_c"], run["rec_d"]))
-
-
-def _run(sim: "Simulation", n: int, inputs: tuple, shared: tuple) -> dict:
-    """``n`` steps of the segment from ``sim``'s current state into new arrays (``sim`` is
-    left as it was): the state, held command, frozen flags, divergences and recordings."""
-    B, N = sim.B, sim.plant.n_agents
-    rec_every, n_ch = shared[-1], shared[8]
-    R = sum(1 for k in range(sim.k, sim.k + n) if k % rec_every == 0) if rec_every else 0
-    held = sim._held["u_cmd"]
-    out = {"x": np.array(sim.x, order="C"),  # a new array, as a Python step makes: callers may hold views of the old
-           "u_held": np.zeros((B, N, 3)) if held is None else np.array(held, dtype=float, order="C"),
-           "frozen": sim.frozen.copy(), "div_step": np.full(B, -1, dtype=np.int64),
-           "div_col": np.zeros(B, dtype=np.int64), "rec_x": np.empty((B, R, sim.x.shape[1])),
-           "rec_u": np.empty((B, R, N, 3)), "rec_c": np.empty((B, R, N * n_ch)), "rec_d": np.empty((B, R, 3))}
-    per_member = (out["x"], *inputs, out["frozen"], out["u_held"], out["rec_x"], out["rec_u"], out["rec_c"],
-                  out["rec_d"], out["div_step"], out["div_col"])
-    run_split(_segment, B, B * n * N >= _SPLIT_WORK, per_member, (n, *shared))
-    return out
-
-
-def recorded_aux(sim: "Simulation", X: np.ndarray, U: np.ndarray, C: np.ndarray, Dist: np.ndarray) -> dict:
-    """The stage-1 signals of compiled recordings, as :meth:`Simulation._deriv` builds them:
-    states ``X`` (B, R, n_x), commands ``U`` (B, R, N, 3), delivered channels ``C``
-    (B, R, N·channels) and disturbances ``Dist`` (B, R, 3) on a time axis after the member
-    axis (no observer, sensor model or lag)."""
-    plant_s, _, _, ctrl_s = sim._split(X)
-    truth = sim.plant.truth(plant_s)
-    C = C.reshape(C.shape[:2] + sim.chain.channel_shape)
-    return {"truth": truth, "meas": dict(truth), "est": {}, "command": U, "delivered": C,
-            "before_faults": sim.chain.channels(U), "u_plant": sim.chain.to_plant(C), "disturbance": Dist,
-            "controller_states": ctrl_s[sim.active]}
+    N = plant.n_agents
+    run = lambda m: run_kernel(sim, m, _segment, inputs, shared, (N, 3), N * n_ch, 3, _SPLIT_WORK // N)  # noqa: E731
+    return segment_of(sim, n, record, run)
 
 
 def _segment(x, gains, q_ref, w_ref, J, J_inv, adj, b_ref, f_value, frozen, u_held, rec_x, rec_u, rec_c, rec_d,
@@ -180,7 +127,7 @@ def warm() -> None:
     J = np.broadcast_to(np.eye(3), (1, N, 3, 3)).copy()
     _segment(x, np.ones((1, 5)), x[:, :4].copy(), np.zeros((1, 3)), J, J, np.ones((1, N, N)), np.ones((1, N)),
              np.zeros((1, 0, 3 * N)), np.zeros(1, dtype=bool), np.zeros((1, N, 3)), np.empty((1, 1, x.shape[1])),
-             np.empty((1, 1, N, 3)), np.empty((1, 1, 3 * N)), np.empty((1, 1, 3)), np.full(1, -1, dtype=np.int64),
+             np.empty((1, 1, 3 * N)), np.empty((1, 1, 3 * N)), np.empty((1, 1, 3)), np.full(1, -1, dtype=np.int64),
              np.zeros(1, dtype=np.int64), 1, 0, 0, SYNC, np.zeros(3, dtype=np.int64), np.array([7 * N, 10 * N]),
              np.zeros((0, 0)), np.ones(3), np.zeros((0, 0)), 3, np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0),
              np.zeros((0, 3 * N)), np.zeros(0, dtype=np.int64), np.zeros((0, 3, 1, 3)), np.zeros((0, 2)), 0.05, 1e6, 1)
@@ -228,27 +175,15 @@ def _derivative(xs, dx, u, t, cmd, b, cfg, P, W):
     # the law: its command when asked for, its state rates always (into dx)
     _command(law, flags, c_at, xs, q, w, qr, wr, adj, bb, J, g, u if cmd else u_rates, dx, scratch)
     for j in range(N):  # ActuatorChain.channels per agent: sat(A u_j)
-        for i in range(n_ch):
-            if A.shape[0] > 0:
-                c = 0.0
-                for k in range(3):
-                    c += A[i, k] * u[j, k]
-            else:
-                c = u[j, i]
-            dem[j * n_ch + i] = clip_scalar(c, lim[i]) if lim.shape[0] > 0 else c
-    faults_into(dem, f_kind, on, f_mask, f_val, ch)
+        channels_into(u[j], A, lim, dem[j * n_ch:(j + 1) * n_ch])
+    faults_into(dem[0:N * n_ch], f_kind, on, f_mask, f_val, ch[0:N * n_ch])
     disturbance_into(d_kind, d_par, d_time, b, t, d, v3)
     dq = dx[0:4 * N].reshape((N, 4))
     dw = dx[4 * N:7 * N].reshape((N, 3))
     for j in range(N):  # every agent: u_p,j + d (Formation.derivative)
+        to_plant_into(ch[j * n_ch:(j + 1) * n_ch], D, tau)
         for i in range(3):
-            if D.shape[0] > 0:
-                s = 0.0
-                for k in range(n_ch):
-                    s += D[i, k] * ch[j * n_ch + k]
-            else:
-                s = ch[j * n_ch + i]
-            tau[i] = s + d[i]
+            tau[i] = tau[i] + d[i]
         rigid_body_derivative_into(q[j], w[j], tau, zero3, J[j], Ji[j], dq[j], dw[j])
 
 
@@ -260,72 +195,43 @@ def spacecraft_formation_segment(x, n, k0, ctrl_every, law, flags, c_at, gains, 
     are taken outside the step loop: a slice in the loop costs more than the step's math."""
     B, NX = x.shape[0], x.shape[1]
     N = J.shape[1]
-    NF = f_kind.shape[0]
     xs = np.empty(NX)
     xn = np.empty(NX)
     ks = np.empty((4, NX))
-    k1, k2, k3, k4 = ks[0], ks[1], ks[2], ks[3]
     u = np.empty((N, 3))
-    on = np.zeros(max(NF, 1))
+    on = np.zeros(max(f_kind.shape[0], 1))
     W = (np.empty(max(N * n_ch, 1)), np.empty(3), np.empty(3), np.empty(max(N * n_ch, 1)), np.empty(3),
          np.empty((N, 3)), np.zeros(3))
     ch, d = W[0], W[1]
     scratch = (np.empty(4), np.empty(4), np.empty(4), np.empty(3), np.empty(3), np.empty(3), np.empty((N, 3)),
                np.empty((N, N, 3)))
+    q_at = np.arange(0, 4 * N, 4)
     cfg = (law, flags, c_at, n_ch, N)
     sampled = ctrl_every > 0
-    half = 0.5 * h
-    sixth = h / 6.0
     for b in range(B):
         xb = x[b]
         P = (gains[b], q_ref[b], w_ref[b], J[b], J_inv[b], adj[b], b_ref[b], A, lim, D, on, f_kind, f_mask, f_value[b],
              d_kind, d_par, d_time, scratch)
         us = u_held[b] if sampled else u
+        us_flat = us.reshape(us.shape[0] * 3)
         r = 0
         for j in range(n):
             k = k0 + j
             t = k * h
-            for m in range(NF):  # FaultSet.active at the step's start
-                on[m] = 1.0 if f_on[m] != 0.0 and f_onset[m] <= t < f_end[m] else 0.0
-            for s in range(4):  # RK4 (same stage order and sums as sim_core.integrators.rk4)
-                if s == 0:
-                    for i in range(NX):
-                        xs[i] = xb[i]
-                elif s < 3:
-                    kp = ks[s - 1]
-                    for i in range(NX):
-                        xs[i] = xb[i] + half * kp[i]
-                else:
-                    for i in range(NX):
-                        xs[i] = xb[i] + h * k3[i]
-                ts = t if s == 0 else (t + half if s < 3 else t + h)
+            faults_on_into(on, f_on, f_onset, f_end, t)
+            for s in range(4):
+                ts = t + stage_state_into(xs, xb, ks, s, h)
                 _derivative(xs, ks[s], us, ts, not sampled or (s == 0 and k % ctrl_every == 0), b, cfg, P, W)
                 if s == 0:
                     if rec_every > 0 and k % rec_every == 0:
-                        for i in range(NX):
-                            rec_x[b, r, i] = xb[i]
-                        for a in range(N):
-                            for i in range(3):
-                                rec_u[b, r, a, i] = us[a, i]
-                        for i in range(3):
-                            rec_d[b, r, i] = d[i]
-                        for i in range(N * n_ch):
-                            rec_c[b, r, i] = ch[i]
+                        record_into(rec_x[b, r], rec_u[b, r], rec_c[b, r], rec_d[b, r], xb, us_flat, ch, d)
                         r += 1
                     if frozen[b]:
                         break
             if frozen[b]:
                 continue
-            for i in range(NX):
-                xn[i] = xb[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
-            for a in range(N):
-                qa = xn[4 * a:4 * a + 4]
-                quat_normalize_into(qa, qa)
-            bad = first_out_of_range(xn, NX, limit)
+            bad = step_end(xb, xn, ks, h, q_at, limit)
             if bad >= 0:
                 frozen[b] = True
                 div_step[b] = k
                 div_col[b] = bad
-                continue
-            for i in range(NX):
-                xb[i] = xn[i]
