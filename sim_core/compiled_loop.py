@@ -14,6 +14,7 @@ from types import ModuleType
 from typing import TYPE_CHECKING
 
 from sim_core import kernel_cache
+from sim_core.math.compiled import PartGufunc
 from sim_core.loops import (
     Segment,
     fault_tolerant_spacecraft,
@@ -60,13 +61,26 @@ def part_name(loop: ModuleType) -> str:
 
 def ready(loop: ModuleType) -> ModuleType:
     """``loop`` with its kernels loadable: built and sealed in the kernel cache the first time
-    any process on this machine runs it (:func:`sim_core.kernel_cache.part_ready`)."""
+    any process on this machine runs it (:func:`sim_core.kernel_cache.part_ready`), with the
+    batched ufuncs of its plant family's laws (:class:`~sim_core.math.compiled.PartGufunc`)."""
     from numba.core.dispatcher import Dispatcher
 
     dispatchers = [v for v in vars(loop).values()
                    if isinstance(v, Dispatcher) and v.py_func.__module__ == loop.__name__]
-    kernel_cache.part_ready(part_name(loop), loop.warm, dispatchers)
+
+    def warm() -> None:
+        loop.warm()
+        cache = kernel_cache.problem() is None  # a stale core: build in memory, write nothing
+        for g in PartGufunc.by_part.get(part_name(loop), []):
+            g.build(cache)
+
+    kernel_cache.part_ready(part_name(loop), warm, dispatchers)
     return loop
+
+
+def ready_part(part: str) -> None:
+    """The loop named ``part`` ready (:func:`ready`)."""
+    ready(next(m for ms in LOOPS.values() for m in ms if part_name(m) == part))
 
 
 def advance(sim: "Simulation", n: int, record: bool) -> Segment:

@@ -23,7 +23,9 @@ process that loads it dies with SIGSEGV. This module makes the cache safe:
   a *part* of the cache, compiled the first time a process runs it (:func:`part_ready`), under
   a lock of its own (``<key>.<part>.lock``), and sealed by its own manifest
   (``MANIFEST.<part>.json``): a cold start compiles only the kernels every run needs and the
-  loop it runs, and two processes building two different loops use both cores. The core's
+  loop it runs, and two processes building two different loops use both cores. A part also
+  holds the batched ufuncs of its plant family's laws (:data:`PART_UFUNCS`), compiled the
+  first time either runs (:class:`sim_core.math.compiled.PartGufunc`). The core's
   manifest leaves the parts' files out; a part's leftovers from a killed build are never
   loaded (numba reads a loop's files only after :func:`part_ready` sealed them) and are
   removed before its next build.
@@ -140,15 +142,33 @@ PARTS: tuple[str, ...] = ("rigid_spacecraft", "wheeled_spacecraft", "fault_toler
                           "spacecraft_formation", "relative_pose")
 
 
+#: the batched (Python-path) ufuncs compiled with a part instead of the core, by module and
+#: name: each serves one plant family's laws only, which its loop runs, and compiling them
+#: with the core cost every first start about 20 s (:func:`sim_core.math.compiled.part_gufunc`)
+PART_UFUNCS: dict[tuple[str, str], str] = {
+    **{("adt_standin", "_adt"): "relative_pose", ("dual_quaternion_fault_tolerant", "_dff"): "relative_pose",
+       ("pose_pd", "_pose_pd"): "relative_pose", ("relative_pose", "_relative_pose_derivative"): "relative_pose",
+       ("relative_pose", "_natural_wrench"): "relative_pose", ("relative_pose", "_hill_leader"): "relative_pose"},
+    **{("distributed_sync", "_distributed_sync"): "spacecraft_formation",
+       ("consensus_pd", "_consensus_pd"): "spacecraft_formation",
+       ("tayebi_standin", "_abdessameud_tayebi"): "spacecraft_formation"},
+    **{("adaptive_integral_sliding_mode", "_aismc_command"): "fault_tolerant_spacecraft",
+       ("adaptive_integral_sliding_mode", "_aismc_rates"): "fault_tolerant_spacecraft",
+       ("quaternion_pid", "_quaternion_pid"): "fault_tolerant_spacecraft",
+       ("bounded_attitude", "_bounded_attitude"): "fault_tolerant_spacecraft"},
+}
+
+
 def _part_of(name: str) -> str | None:
     """The part a cache file belongs to, None for the core's: numba keeps a source folder's
     files in ``<folder>_<digest>/`` and names them ``<module>.<function>-<line>...``
-    (``guf-<module>...`` for generalized ufuncs); the loops are modules of ``sim_core/loops``."""
+    (``guf-<module>...`` for generalized ufuncs); the loops are modules of ``sim_core/loops``,
+    and :data:`PART_UFUNCS` the ufuncs built with them."""
     folder, _, base = name.rpartition("/")
+    base = base[4:] if base.startswith("guf-") else base  # a ufunc's loop; its kernel has no prefix
+    stem, _, rest = base.partition(".")
     if not folder.rsplit("/", 1)[-1].startswith("loops_"):
-        return None
-    base = base[4:] if base.startswith("guf-") else base
-    stem = base.split(".", 1)[0]
+        return PART_UFUNCS.get((stem, rest.split("-", 1)[0]))
     return stem if stem in PARTS else None
 
 

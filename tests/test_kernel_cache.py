@@ -211,8 +211,11 @@ def test_every_bundled_plant_and_law_leaves_the_cache_sealed(sealed_cache, tmp_p
     home = tmp_path / "home"
     d = _copy_of(sealed_cache, home)
     before = (d / "MANIFEST.json").read_bytes()
+    # dong2016/dff's recorded sliding variables call the DFF law's batched ufunc, which is
+    # built with the relative-pose loop (kernel_cache.PART_UFUNCS), not with the core
     procs = [_start(s, _env(home)) for s in ("demos/quadrotor_step", "demos/formation_sync", "demos/chaser_approach",
-                                             "hu2017/noise", "hu2011/normal", "peers/basilisk_mrp_feedback")]
+                                             "hu2017/noise", "hu2011/normal", "peers/basilisk_mrp_feedback",
+                                             "dong2016/dff")]
     for p in procs:
         assert _finish(p, "a bundled run")["summary"]["status"] in ("done", "diverged")
     from sim_core.kernel_cache import PARTS

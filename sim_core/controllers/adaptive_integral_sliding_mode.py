@@ -29,7 +29,7 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.controllers._base import Controller
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.math.functions import clip_scalar, cross3
 from sim_core.math.quaternion import quat_error_into
 from sim_core.registry import ComponentParams, register
@@ -86,12 +86,12 @@ def aismc_rates_into(q, w, q_ref, w_ref, z, alpha, beta, KP, KI, lam, gamma, eta
         dbeta[i] = -eta[i] * beta[i]
 
 
-@gufunc("(n),(m),(n),(m),(m),(k),(),(),(),(),(),()->(m)")
+@part_gufunc("(n),(m),(n),(m),(m),(k),(),(),(),(),(),()->(m)")
 def _aismc_command(q, w, q_ref, w_ref, z, alpha, KP, KI, K, lam, eps, nD, out):
     aismc_command_into(q, w, q_ref, w_ref, z, alpha, KP, KI, K, lam, eps, nD, out, np.empty(3), np.empty(4))
 
 
-@gufunc("(n),(m),(n),(m),(m),(k),(k),(),(),(),(k),(k),()->(m),(k),(k)")
+@part_gufunc("(n),(m),(n),(m),(m),(k),(k),(),(),(),(k),(k),()->(m),(k),(k)")
 def _aismc_rates(q, w, q_ref, w_ref, z, alpha, beta, KP, KI, lam, gamma, eta, nD, dz, dalpha, dbeta):
     aismc_rates_into(q, w, q_ref, w_ref, z, alpha, beta, KP, KI, lam, gamma, eta, nD, dz, dalpha, dbeta,
                      np.empty(3), np.empty(4))

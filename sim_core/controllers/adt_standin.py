@@ -42,7 +42,7 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.controllers._base import Controller, along
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.math.functions import cross3
 from sim_core.math.quaternion import quat_error_into, quat_rotate_into
 from sim_core.plants.relative_pose import natural_wrench_into
@@ -107,7 +107,7 @@ def adt_into(q, p, w, v, nu, q_ref, p_ref, theta, d_hat, g, bound, a, e, mu, out
 _BASIS_ENTRY = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
 
 
-@gufunc("(k),(m),(m),(m),(),(k),(m),(t),(l),(g),(l),(),(),()->(l),(m),(m),(t),(l)")
+@part_gufunc("(k),(m),(m),(m),(),(k),(m),(t),(l),(g),(l),(),(),()->(l),(m),(m),(t),(l)")
 def _adt(q, p, w, v, nu, q_ref, p_ref, theta, d_hat, g, bound, a, e, mu, out, s_p, s_a, dth, dd):
     adt_into(q, p, w, v, nu, q_ref, p_ref, theta, d_hat, g, bound, a, e, mu, out, s_p, s_a, dth, dd,
              np.empty((4, 4)), np.empty((10, 3)), np.empty((3, 3)))

@@ -24,7 +24,7 @@ from pydantic import Field
 
 from sim_core.controllers._base import Controller
 from sim_core.controllers._sync_errors import feedforward_of, station_error_into
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.math.functions import clip_scalar, cross3
 from sim_core.registry import ComponentParams, register
 from sim_core.types import PosFloat, Vector3
@@ -51,7 +51,7 @@ def bounded_attitude_into(q, w, q_ref, w_ref, z, J, alpha, beta, slope, gamma, r
     out[2] = -alpha * (dq[3] + beta * d2) + f2
 
 
-@gufunc("(n),(m),(n),(m),(m),(m,m),(),(),(),(),()->(m),(m)")
+@part_gufunc("(n),(m),(n),(m),(m),(m,m),(),(),(),(),()->(m),(m)")
 def _bounded_attitude(q, w, q_ref, w_ref, z, J, alpha, beta, slope, gamma, rate_feedback, out, dz):
     bounded_attitude_into(q, w, q_ref, w_ref, z, J, alpha, beta, slope, gamma, rate_feedback != 0.0, out, dz,
                           np.empty(4), np.empty(3))

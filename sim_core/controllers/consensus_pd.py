@@ -16,7 +16,7 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.controllers._base import Controller
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.math.quaternion import quat_error_into
 from sim_core.registry import ComponentParams, register
 from sim_core.types import NonNegFloat
@@ -47,7 +47,7 @@ def consensus_pd_into(q, w, q_ref, A, b, kp, kd, kw, out, e):
         out[i, 2] = -kp * (b[i] * e[3] + s2) - kd * w[i, 2] - kw * (deg * w[i, 2] - r2)
 
 
-@gufunc("(a,n),(a,m),(n),(a,a),(a),(),(),()->(a,m)")
+@part_gufunc("(a,n),(a,m),(n),(a,a),(a),(),(),()->(a,m)")
 def _consensus_pd(q, w, q_ref, A, b, kp, kd, kw, out):
     consensus_pd_into(q, w, q_ref, A, b, kp, kd, kw, out, np.empty(4))
 

@@ -32,7 +32,7 @@ from pydantic import Field
 
 from sim_core.controllers._base import Controller
 from sim_core.controllers._sync_errors import feedforward_of, station_error_into
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.math.functions import clip_scalar, cross3
 from sim_core.math.quaternion import hamilton, quat_rotate_into
 from sim_core.registry import ComponentParams, register
@@ -90,7 +90,7 @@ def distributed_sync_into(q, w, q_ref, w_ref, A, b, z, zp, J, alpha, lam, beta, 
             out[j, 2] = -alpha * b[j] * dq[3] - sign * s2 + f2
 
 
-@gufunc("(a,n),(a,m),(n),(m),(a,a),(a),(a,m),(a,a,m),(a,m,m),(),(),(),(),(),(),(),()->(a,m),(a,m),(a,a,m)")
+@part_gufunc("(a,n),(a,m),(n),(m),(a,a),(a),(a,m),(a,a,m),(a,m,m),(),(),(),(),(),(),(),()->(a,m),(a,m),(a,a,m)")
 def _distributed_sync(q, w, q_ref, w_ref, A, b, z, zp, J, alpha, lam, beta, slope, gamma, rate_feedback, printed_sign,
                       printed_form, out, dz, dzp):
     distributed_sync_into(q, w, q_ref, w_ref, A, b, z, zp, J, alpha, lam, beta, slope, gamma, rate_feedback != 0.0,

@@ -32,7 +32,7 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.controllers._base import Controller, along
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.math.functions import clip_scalar, cross3, sig_scalar
 from sim_core.math.quaternion import quat_error_into, quat_rotate_into, quat_to_rotvec_into
 from sim_core.plants.relative_pose import natural_wrench_into
@@ -106,7 +106,7 @@ def dff_into(q, p, w, v, nu, q_ref, p_ref, rho, g, J0, a, e, mu, out, s, s2, drh
         drho[3 + i] = k1 * abs(s2[i]) - sigma_d * rho[3 + i]
 
 
-@gufunc("(k),(m),(m),(m),(),(k),(m),(l),(g),(m,m),(),(),()->(l),(m),(m),(l)")
+@part_gufunc("(k),(m),(m),(m),(),(k),(m),(l),(g),(m,m),(),(),()->(l),(m),(m),(l)")
 def _dff(q, p, w, v, nu, q_ref, p_ref, rho, g, J0, a, e, mu, out, s, s2, drho):
     dff_into(q, p, w, v, nu, q_ref, p_ref, rho, g, J0, a, e, mu, out, s, s2, drho, np.empty((5, 4)), np.empty((3, 3)))
 

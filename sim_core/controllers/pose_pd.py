@@ -14,7 +14,7 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.controllers._base import Controller
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.math.quaternion import quat_error_into, quat_to_rotvec_into
 from sim_core.registry import ComponentParams, register
 from sim_core.types import NonNegFloat
@@ -30,7 +30,7 @@ def pose_pd_into(q, p, w, v, q_ref, p_ref, kpp, kdp, kpq, kdq, out, qe, th):
         out[3 + i] = -kpq * th[i] - kdq * w[i]
 
 
-@gufunc("(n),(m),(m),(m),(n),(m),(),(),(),(),(l)->(l)")
+@part_gufunc("(n),(m),(m),(m),(n),(m),(),(),(),(),(l)->(l)")
 def _pose_pd(q, p, w, v, q_ref, p_ref, kpp, kdp, kpq, kdq, like, out):
     pose_pd_into(q, p, w, v, q_ref, p_ref, kpp, kdp, kpq, kdq, out, np.empty(4), np.empty(3))
 

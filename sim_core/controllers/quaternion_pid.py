@@ -12,7 +12,7 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.controllers._base import Controller
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.math.quaternion import quat_error_into
 from sim_core.registry import ComponentParams, register
 from sim_core.types import NonNegFloat
@@ -28,7 +28,7 @@ def quaternion_pid_into(q, w, q_ref, w_ref, z, kp, ki, kd, out, dz, q_e):
         dz[i] = q_e[i + 1]
 
 
-@gufunc("(n),(m),(n),(m),(m),(),(),()->(m),(m)")
+@part_gufunc("(n),(m),(n),(m),(m),(),(),()->(m),(m)")
 def _quaternion_pid(q, w, q_ref, w_ref, z, kp, ki, kd, out, dz):
     quaternion_pid_into(q, w, q_ref, w_ref, z, kp, ki, kd, out, dz, np.empty(4))
 

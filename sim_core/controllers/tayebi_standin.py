@@ -21,7 +21,7 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.controllers._base import Controller
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.math.quaternion import hamilton, quat_kinematics_into, quat_normalize_into
 from sim_core.registry import ComponentParams, register
 from sim_core.types import PosFloat
@@ -52,7 +52,7 @@ def abdessameud_tayebi_into(q, q_ref, Q_p, A, b, kp, k, kd, Gamma, out, dQ_p, dq
         quat_kinematics_into(Qn, v, dQ_p[j])
 
 
-@gufunc("(a,n),(a,m),(n),(a,n),(a,a),(a),(),(),(),()->(a,m),(a,n)")
+@part_gufunc("(a,n),(a,m),(n),(a,n),(a,a),(a),(),(),(),()->(a,m),(a,n)")
 def _abdessameud_tayebi(q, w, q_ref, Q_p, A, b, kp, k, kd, Gamma, out, dQ_p):
     # the law reads no rate (velocity free): ω only gives the command its shape
     abdessameud_tayebi_into(q, q_ref, Q_p, A, b, kp, k, kd, Gamma, out, dQ_p, np.empty(4), np.empty(4), np.empty(4),

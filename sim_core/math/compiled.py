@@ -28,10 +28,58 @@ def gufunc(layout: str) -> Callable:
     """A float64 generalized ufunc over a kernel written as ``f(*inputs, *outputs)``;
     ``layout`` is numpy's core-dimension signature, e.g. ``"(n),(n)->(n)"``. Scalar
     (``()``) inputs arrive as floats; every output has at least one core dimension."""
+    return _gufunc(layout, True)
+
+
+def _gufunc(layout: str, cache: bool) -> Callable:
     ins, outs = layout.split("->")
     types = [_arg_type(c, False) for c in re.findall(r"\(([^)]*)\)", ins)]
     types += [_arg_type(c, True) for c in re.findall(r"\(([^)]*)\)", outs)]
-    return guvectorize(["void(" + ", ".join(types) + ")"], layout, cache=True)
+    return guvectorize(["void(" + ", ".join(types) + ")"], layout, cache=cache)
+
+
+class PartGufunc:
+    """A generalized ufunc compiled with a part of the kernel cache (a compiled loop) instead
+    of the core: built the first time it is called, after the part is ready
+    (:func:`sim_core.kernel_cache.part_ready`, whose build compiles it under the part's lock;
+    :data:`sim_core.kernel_cache.PART_UFUNCS` names its part)."""
+
+    #: every such ufunc, by part: a part's build compiles them with its loop
+    by_part: dict[str, list["PartGufunc"]] = {}
+
+    def __init__(self, layout: str, func: Callable):
+        self.layout, self.func, self._ufunc = layout, func, None
+        self.__name__, self.__doc__ = func.__name__, func.__doc__
+
+    @property
+    def part(self) -> str:
+        from sim_core.kernel_cache import PART_UFUNCS
+
+        return PART_UFUNCS[(self.func.__module__.rsplit(".", 1)[-1], self.func.__name__)]
+
+    def build(self, cache: bool = True) -> None:
+        """Compile it (or load it from the cache: ``cache``), in the part's build."""
+        if self._ufunc is None:
+            self._ufunc = _gufunc(self.layout, cache)(self.func)
+
+    def __call__(self, *args, **kwargs):
+        if self._ufunc is None:
+            from sim_core import compiled_loop
+
+            compiled_loop.ready_part(self.part)  # builds this ufunc too, under the part's lock
+            self.build()
+        return self._ufunc(*args, **kwargs)
+
+
+def part_gufunc(layout: str) -> Callable:
+    """:func:`gufunc` compiled with its part of the kernel cache (:class:`PartGufunc`)."""
+    def wrap(func: Callable) -> PartGufunc:
+        g = PartGufunc(layout, func)
+        from sim_core.kernel_cache import PART_UFUNCS
+
+        PartGufunc.by_part.setdefault(PART_UFUNCS[(func.__module__.rsplit(".", 1)[-1], func.__name__)], []).append(g)
+        return g
+    return wrap
 
 
 def elementwise(n_inputs: int) -> Callable:

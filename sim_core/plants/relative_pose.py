@@ -31,7 +31,7 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.math import quat_normalize
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.math.dual_quaternion import dq_from_pose
 from sim_core.math.functions import cross3
 from sim_core.math.quaternion import quat_kinematics_into
@@ -149,7 +149,7 @@ def relative_pose_derivative_into(q, p, w, v, nu, u, d, a, e, mu, m, J, J_inv, d
     return hill_leader_of(nu, a, e, mu)[3]
 
 
-@gufunc("(),(),(),(),(k)->(k)")
+@part_gufunc("(),(),(),(),(k)->(k)")
 def _hill_leader(nu, a, e, mu, like, out):
     out[0], out[1], out[2], out[3], out[4] = hill_leader_of(nu, a, e, mu)
 
@@ -157,12 +157,12 @@ def _hill_leader(nu, a, e, mu, like, out):
 _F5 = np.zeros(5)  # gives the leader's five values their core dimension
 
 
-@gufunc("(n),(m),(m),(m),(),(),(),(),(),(m,m)->(m),(m)")
+@part_gufunc("(n),(m),(m),(m),(),(),(),(),(),(m,m)->(m),(m)")
 def _natural_wrench(q, p, w, v, nu, a, e, mu, mass, J, F, T):
     natural_wrench_into(q, p, w, v, nu, a, e, mu, mass, J, F, T, np.empty((3, 3)))
 
 
-@gufunc("(n),(m),(m),(m),(o),(k),(k),(),(),(),(),(m,m),(m,m)->(n),(m),(m),(m),(o)")
+@part_gufunc("(n),(m),(m),(m),(o),(k),(k),(),(),(),(),(m,m),(m,m)->(n),(m),(m),(m),(o)")
 def _relative_pose_derivative(q, p, w, v, nu, u, d, a, e, mu, m, J, J_inv, dq, dp, dw, dv, dnu):
     dnu[0] = relative_pose_derivative_into(q, p, w, v, nu[0], u, d, a, e, mu, m, J, J_inv, dq, dp, dw, dv,
                                            np.empty(3), np.empty(3), np.empty((3, 3)))
