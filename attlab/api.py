@@ -200,14 +200,16 @@ def run_document(document: Document, *, members: int = 1, seed: int | None = Non
 
 
 def simulation(scenario: str | Path | Mapping[str, Any], *, variant: str | None = None, members: int = 1,
-               seed: int | None = None, overrides: Mapping[str, Any] | None = None) -> "Simulation":
+               seed: int | None = None, overrides: Mapping[str, Any] | None = None,
+               compiled: bool = True) -> "Simulation":
     """A :class:`~sim_core.simulation.Simulation` of ``scenario`` to step yourself (``step(n)``,
-    ``signals_now()``, ``set_switch(path, value)``), as the live lab does."""
+    ``signals_now()``, ``set_switch(path, value)``), as the live lab does; ``compiled=False``
+    steps every step in Python through the same kernels."""
     from sim_core.simulation import Simulation
 
     _check_run(members, seed)
     d = scenario_document(scenario, variant=variant, overrides=overrides)
-    return Simulation.from_document(d.doc, members=members, seed=seed, source=d.source)
+    return Simulation.from_document(d.doc, members=members, seed=seed, source=d.source, compiled=compiled)
 
 
 def run(scenario: str | Path | Mapping[str, Any], *, variant: str | None = None, members: int = 1,

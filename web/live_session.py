@@ -6,7 +6,7 @@ lab server's token-checked proxy is the only way in.
 
 Commands: the typed union of :mod:`web.commands` (``set``, ``play``, ``pause``, ``toggle``,
 ``step``, ``reset``, ``speed``, ``snapshot``, ``compare``, ``ensemble``). Frames sent back:
-``{"type": "frame", t, status, playing, speed, events, signals: {...member 0...}, clients}``,
+``{"type": "frame", t, status, compiled, playing, speed, events, signals: {...member 0...}, clients}``,
 never with a non-finite number; with a comparison on also ``compare: {controller, gains,
 status, signals, ghost}``, with an ensemble ``ensemble: {members, median, p5, p95, cloud}``.
 
@@ -73,7 +73,7 @@ class Follower:
 
 
 class LiveSession:
-    def __init__(self, doc: dict, seed: int | None, conn=None):
+    def __init__(self, doc: dict, seed: int | None, conn=None, compiled: bool = True):
         from attlab.api import simulation
         from web.scenes import view_for
 
@@ -81,7 +81,7 @@ class LiveSession:
         #: the Simulation's document (the timeline's lab events are the session's to apply)
         self.doc = dict(doc, events=sim_events)
         self.seed, self.conn = seed, conn
-        self.sim = simulation(self.doc, seed=seed)
+        self.sim = simulation(self.doc, seed=seed, compiled=compiled)
         self.view = view_for(self.sim)
         self.lab_timeline = sorted(((float(e.get("t", 0.0)), str(e["path"]), e.get("value")) for e in lab_events),
                                    key=lambda e: e[0])
@@ -223,7 +223,8 @@ class LiveSession:
                                f"{sorted(self.sim.controllers)}", "controller")
         prefix = "controller" if c.controller == MAIN else f"controller_options.{c.controller}"
         keep = {"controller"} | {f"{prefix}.{g}" for g in c.gains}
-        sim = Simulation.from_document(self._follower_doc(keep), seed=self.sim.seed, source="compare")
+        sim = Simulation.from_document(self._follower_doc(keep), seed=self.sim.seed, source="compare",
+                                       compiled=self.sim.compiled)
         sim.set_switch("controller", c.controller)
         for g, v in c.gains.items():
             try:
@@ -236,7 +237,7 @@ class LiveSession:
         from sim_core.simulation import Simulation
 
         sim = Simulation.from_document(self._follower_doc(set()), members=members, seed=self.sim.seed, disperse=True,
-                                       source="ensemble")
+                                       source="ensemble", compiled=self.sim.compiled)
         return Follower(sim, members=members)
 
     def _lab(self, c, budget: float | None = COMMAND_BUDGET) -> None:
@@ -378,6 +379,7 @@ class LiveSession:
             "step": self.sim.k,
             "duration": self.sim.n_steps * self.sim.h,
             "status": self.status,
+            "compiled": self.sim.compiled,
             "playing": self.playing,
             "speed": self.speed,
             "diverged": None if m.status != "diverged" else {"signal": m.signal, "time": m.time},
@@ -524,15 +526,21 @@ def session_main(doc: dict, seed: int | None, key: str, conn) -> None:
     """Entry point of a live-session process; ``key`` opens its Viser servers."""
     try:
         from sim_core import compiled_loop, kernel_cache
+        from sim_core.math.compiled import PartGufunc
 
         session = LiveSession(doc, seed, conn)
-        # the compiled loop that runs it, built before the first frame on a machine that has
-        # not run it yet (or waited for, while another process builds it): a session steps the
-        # same way from its first step, so a share link replays it exactly
+        # a session steps one way from its first step to its last (a share link replays it):
+        # compiled when its loop is built; when it is not (a cold machine, the server's builder
+        # at work), in Python through the same kernels, so that the first frame need not wait for
+        # a compilation, unless its laws' ufuncs are part of that loop's build (then it waits)
         loop = compiled_loop.loop_for(session.sim)
-        if loop is not None and kernel_cache.part_problem(compiled_loop.part_name(loop)) is not None:
-            conn.send({"type": "building", "parts": [compiled_loop.part_name(loop)]})
-            compiled_loop.ready(loop)
+        part = None if loop is None else compiled_loop.part_name(loop)
+        if part is not None and kernel_cache.part_problem(part) is not None:
+            if PartGufunc.by_part.get(part):
+                conn.send({"type": "building", "parts": [part]})
+                compiled_loop.ready(loop)
+            else:
+                session = LiveSession(doc, seed, conn, compiled=False)
         ports = session.start_viser(key)
         conn.send({"type": "ready", "ports": ports})
     except Exception as e:

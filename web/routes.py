@@ -169,7 +169,7 @@ def live_state(sid: str, request: Request) -> dict:
     f = s.frame or {}
     return {"id": s.id, "scenario": s.doc.get("name"), "alive": s.alive, "ended": s.ended,
             "status": f.get("status", "starting"), "t": f.get("t", 0.0), "step": f.get("step", 0),
-            "playing": f.get("playing"),
+            "compiled": f.get("compiled"), "playing": f.get("playing"),
             "speed": f.get("speed"), "events": f.get("events", []), "signals": f.get("signals", {}),
             "switches": f.get("switches", {}), "diverged": f.get("diverged"),
             "compare": f.get("compare"), "ensemble": f.get("ensemble"), "errors": f.get("errors", []),

@@ -5,10 +5,11 @@ and every job completes; the undispersed ones give the Basilisk peer's numbers."
 import os
 from concurrent.futures import ThreadPoolExecutor
 
+import httpx
 import numpy as np
 
 from server.client import LabClient
-from tests.helpers import LabServer
+from tests.helpers import LabServer, open_session
 from tests.test_kernel_cache import PEER, Q_BASILISK
 
 
@@ -54,7 +55,8 @@ def _builders(cache) -> list[int]:
 def test_a_stopped_server_stops_its_loop_builder_and_the_cache_stays_usable(tmp_path):
     """On an empty cache the server builds the compiled loops in a background process; stopped
     (Ctrl-C) while that runs, it ends the builder too, and the loop it left half-built is
-    built again by the next run that needs it."""
+    built again by the next run that needs it. A live session opened during the build steps
+    in Python from its first frame instead of waiting for the loop."""
     import json
     import signal
     import subprocess
@@ -69,6 +71,16 @@ def test_a_stopped_server_stops_its_loop_builder_and_the_cache_stays_usable(tmp_
     try:
         pids = _builders(cache)
         assert len(pids) == 1, pids  # building, the default scenario's loop first
+        # a live session opened meanwhile does not wait for that loop: it steps in Python
+        sid, token = open_session(srv.url, "demos/spacecraft_slew")
+        end = time.monotonic() + 120
+        while (state := httpx.get(f"{srv.url}/api/live/{sid}", timeout=10).json())["step"] == 0:
+            assert time.monotonic() < end, state
+            time.sleep(0.2)
+        assert state["compiled"] is False and state["status"] == "running", state
+        assert all(np.isfinite(v).all() for v in map(np.asarray, state["signals"].values()))
+        # its frames came while the loop was still being built
+        assert not list(cache.glob("kernels/*/MANIFEST.wheeled_spacecraft.json")) and _builders(cache) == pids
         srv.proc.send_signal(signal.SIGINT)  # the server only, as a terminal's Ctrl-C reaches uvicorn
         srv.proc.wait(timeout=30)
         end = time.monotonic() + 10
