@@ -84,8 +84,10 @@ def test_session_data_downloads_as_csv_and_its_charts_as_png(small_page, lab):
     command(lab, sid, token, cmd="pause")
     paused = state(lab, sid)
 
-    with page.expect_download() as dl:
-        page.locator("#download-csv").click()
+    # the view draws two spacecraft in software GL: on a busy machine the page can take longer
+    # than Playwright's default 30 s to scroll the link into view
+    with page.expect_download(timeout=VIEW_TIMEOUT) as dl:
+        page.locator("#download-csv").click(timeout=VIEW_TIMEOUT)
     assert dl.value.suggested_filename.endswith(".csv")
     rows = list(csv.reader(io.StringIO(open(dl.value.path(), encoding="utf-8").read())))
     head, body = rows[0], rows[1:]
@@ -108,8 +110,8 @@ def test_session_data_downloads_as_csv_and_its_charts_as_png(small_page, lab):
     assert sim.t == pytest.approx(t[-1], abs=1e-9)
     np.testing.assert_allclose(q[-1], sim.signals_now()["q"][0], atol=1e-9)
 
-    with page.expect_download() as dl:
-        page.locator("#download-png").click()
+    with page.expect_download(timeout=VIEW_TIMEOUT) as dl:
+        page.locator("#download-png").click(timeout=VIEW_TIMEOUT)
     assert dl.value.suggested_filename.endswith(".png")
     img = Image.open(dl.value.path())
     charts = [c for c in view_for(sim).charts(sim) if c[1] in sim.signals_now()]
