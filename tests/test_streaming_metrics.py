@@ -8,9 +8,9 @@ import sys
 import numpy as np
 import pytest
 
-from sim_core import compiled_loop
+from sim_core import catalog, compiled_loop
 from sim_core.metrics import evaluate
-from sim_core.scenario import Metric, apply_overrides
+from sim_core.scenario import Metric, apply_overrides, read_document
 from sim_core.simulation import Simulation
 from sim_core.streaming_metrics import MetricStream
 
@@ -118,3 +118,19 @@ def test_cli_keeps_what_it_is_asked_to(tmp_path):
         assert z["t"].shape == (21,) and z["q"].shape == (3, 21, 4)
     bad = subprocess.run(run + ["--record-every", "0"], capture_output=True, text=True)
     assert bad.returncode == 2 and "--record-every" in bad.stderr
+
+
+@pytest.mark.parametrize("sid", ["hu2017/case_c", "demos/quadrotor_step", "hu2011/normal", "mehrabian2015/formation",
+                                 "dong2016/dff"])
+def test_every_loops_metrics_do_not_depend_on_what_is_kept(sid):
+    """The loops other than the rigid one feed the metrics from their recorded blocks at the
+    metrics' rate, not from what the run keeps: keeping less changes no metric."""
+    doc = read_document(catalog.resolve(sid))
+    full = Simulation.from_document(doc).run()
+    assert full.info["compiled"] is True and full.metrics
+    assert any(np.isfinite(v).any() and np.any(v != 0) for v in full.metrics.values())  # they measured something
+    for every in (37, 2**62):
+        r = Simulation.from_document(doc).run(record_every=every)
+        assert len(r.t) < len(full.t)
+        for k in full.metrics:
+            np.testing.assert_allclose(r.metrics[k], full.metrics[k], rtol=0, atol=1e-12, err_msg=f"{sid} {k} {every}")
