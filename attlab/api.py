@@ -200,16 +200,14 @@ def run_document(document: Document, *, members: int = 1, seed: int | None = Non
 
 
 def simulation(scenario: str | Path | Mapping[str, Any], *, variant: str | None = None, members: int = 1,
-               seed: int | None = None, overrides: Mapping[str, Any] | None = None,
-               compiled: bool = True) -> "Simulation":
+               seed: int | None = None, overrides: Mapping[str, Any] | None = None) -> "Simulation":
     """A :class:`~sim_core.simulation.Simulation` of ``scenario`` to step yourself (``step(n)``,
-    ``signals_now()``, ``set_switch(path, value)``), as the live lab does; ``compiled=False``
-    steps every step in Python through the same kernels."""
+    ``signals_now()``, ``set_switch(path, value)``), as the live lab does."""
     from sim_core.simulation import Simulation
 
     _check_run(members, seed)
     d = scenario_document(scenario, variant=variant, overrides=overrides)
-    return Simulation.from_document(d.doc, members=members, seed=seed, source=d.source, compiled=compiled)
+    return Simulation.from_document(d.doc, members=members, seed=seed, source=d.source)
 
 
 def run(scenario: str | Path | Mapping[str, Any], *, variant: str | None = None, members: int = 1,

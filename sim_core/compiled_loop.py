@@ -59,6 +59,13 @@ def part_name(loop: ModuleType) -> str:
     return loop.__name__.rsplit(".", 1)[1]
 
 
+def python_path_needs(loop: ModuleType) -> bool:
+    """Whether the Python-stepped path of ``loop``'s compositions calls kernels built with the
+    loop's part of the kernel cache (its plant family's laws' ufuncs), so that stepping in
+    Python instead of waiting for the loop's build would wait for it all the same."""
+    return bool(PartGufunc.by_part.get(part_name(loop)))
+
+
 def ready(loop: ModuleType) -> ModuleType:
     """``loop`` with its kernels loadable: built and sealed in the kernel cache the first time
     any process on this machine runs it (:func:`sim_core.kernel_cache.part_ready`), with the

@@ -73,7 +73,7 @@ class Follower:
 
 
 class LiveSession:
-    def __init__(self, doc: dict, seed: int | None, conn=None, compiled: bool = True):
+    def __init__(self, doc: dict, seed: int | None, conn=None):
         from attlab.api import simulation
         from web.scenes import view_for
 
@@ -81,7 +81,7 @@ class LiveSession:
         #: the Simulation's document (the timeline's lab events are the session's to apply)
         self.doc = dict(doc, events=sim_events)
         self.seed, self.conn = seed, conn
-        self.sim = simulation(self.doc, seed=seed, compiled=compiled)
+        self.sim = simulation(self.doc, seed=seed)
         self.view = view_for(self.sim)
         self.lab_timeline = sorted(((float(e.get("t", 0.0)), str(e["path"]), e.get("value")) for e in lab_events),
                                    key=lambda e: e[0])
@@ -526,21 +526,19 @@ def session_main(doc: dict, seed: int | None, key: str, conn) -> None:
     """Entry point of a live-session process; ``key`` opens its Viser servers."""
     try:
         from sim_core import compiled_loop, kernel_cache
-        from sim_core.math.compiled import PartGufunc
 
         session = LiveSession(doc, seed, conn)
         # a session steps one way from its first step to its last (a share link replays it):
         # compiled when its loop is built; when it is not (a cold machine, the server's builder
-        # at work), in Python through the same kernels, so that the first frame need not wait for
-        # a compilation, unless its laws' ufuncs are part of that loop's build (then it waits)
+        # at work), in Python through the same kernels, so that the first frame need not wait
+        # for a compilation, unless that Python path needs the loop's build too (then it waits)
         loop = compiled_loop.loop_for(session.sim)
-        part = None if loop is None else compiled_loop.part_name(loop)
-        if part is not None and kernel_cache.part_problem(part) is not None:
-            if PartGufunc.by_part.get(part):
-                conn.send({"type": "building", "parts": [part]})
+        if loop is not None and kernel_cache.part_problem(compiled_loop.part_name(loop)) is not None:
+            if compiled_loop.python_path_needs(loop):
+                conn.send({"type": "building", "parts": [compiled_loop.part_name(loop)]})
                 compiled_loop.ready(loop)
             else:
-                session = LiveSession(doc, seed, conn, compiled=False)
+                session.sim.compiled = False  # before its first step; its followers copy it
         ports = session.start_viser(key)
         conn.send({"type": "ready", "ports": ports})
     except Exception as e:

@@ -73,14 +73,15 @@ def test_a_stopped_server_stops_its_loop_builder_and_the_cache_stays_usable(tmp_
         assert len(pids) == 1, pids  # building, the default scenario's loop first
         # a live session opened meanwhile does not wait for that loop: it steps in Python
         sid, token = open_session(srv.url, "demos/spacecraft_slew")
-        end = time.monotonic() + 120
-        while (state := httpx.get(f"{srv.url}/api/live/{sid}", timeout=10).json())["step"] == 0:
-            assert time.monotonic() < end, state
+        def loop_built() -> bool:
+            return bool(list(cache.glob("kernels/*/MANIFEST.wheeled_spacecraft.json"))) or _builders(cache) != pids
+
+        # frames must come before the loop's build ends (the build bounds the wait)
+        while (state := httpx.get(f"{srv.url}/api/live/{sid}", timeout=10).json())["step"] == 0 and not loop_built():
             time.sleep(0.2)
+        assert not loop_built() and state["step"] > 0, state
         assert state["compiled"] is False and state["status"] == "running", state
         assert all(np.isfinite(v).all() for v in map(np.asarray, state["signals"].values()))
-        # its frames came while the loop was still being built
-        assert not list(cache.glob("kernels/*/MANIFEST.wheeled_spacecraft.json")) and _builders(cache) == pids
         srv.proc.send_signal(signal.SIGINT)  # the server only, as a terminal's Ctrl-C reaches uvicorn
         srv.proc.wait(timeout=30)
         end = time.monotonic() + 10
