@@ -13,6 +13,9 @@ ARTIFACTS = Path(__file__).parent / "artifacts"
 CHROMIUM = os.environ.get("ATTLAB_CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
 ARGS = ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--disable-background-networking",
         "--disable-component-update", "--no-first-run", "--disable-sync"]
+#: ms any action (a click, a fill) may wait: with software GL drawing a scene on a busy
+#: two-core machine, scrolling a button into view has taken longer than Playwright's 30 s
+ACTION_TIMEOUT = 60_000
 
 
 def pytest_collection_modifyitems(config, items):
@@ -47,6 +50,7 @@ def browser():
 @pytest.fixture
 def page(browser):
     ctx = browser.new_context(viewport={"width": 1400, "height": 850})
+    ctx.set_default_timeout(ACTION_TIMEOUT)
     pg = ctx.new_page()
     yield pg
     ctx.close()

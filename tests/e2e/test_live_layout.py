@@ -10,7 +10,7 @@ import httpx
 import numpy as np
 import pytest
 
-from tests.e2e.conftest import ARTIFACTS
+from tests.e2e.conftest import ACTION_TIMEOUT, ARTIFACTS
 from tests.e2e.test_live_lab import VIEW_TIMEOUT, command, state, wait_for
 
 WIDTH, HEIGHT = 1366, 768
@@ -19,6 +19,7 @@ WIDTH, HEIGHT = 1366, 768
 @pytest.fixture
 def small_page(browser):
     ctx = browser.new_context(viewport={"width": WIDTH, "height": HEIGHT}, accept_downloads=True)
+    ctx.set_default_timeout(ACTION_TIMEOUT)
     pg = ctx.new_page()
     yield pg
     ctx.close()
