@@ -159,6 +159,23 @@ def test_skew_and_sig_and_saturation():
     np.testing.assert_allclose(sat_linear(x, 1.0, 2.0), [-1, -0.5, 0, 0.5, 1])
 
 
+def test_sig_pair_and_triple_agree_with_sig():
+    """One logarithm for two or three exponents gives the powers of sig() to 1e-14 (relative),
+    with sign(0) = 0 and nan kept, over errors from 1e-12 to 1e3 of either sign."""
+    from sim_core.math.functions import sig_pair, sig_triple
+
+    rng = np.random.default_rng(3)
+    xs = np.concatenate([rng.choice([-1, 1], 200) * 10 ** rng.uniform(-12, 3, 200), [0.0, -0.0]])
+    a, b, c = 0.538, 1.4615, 0.7
+    for x in xs:
+        pair, triple = sig_pair(x, a, b), sig_triple(x, a, b, c)
+        for got, p in zip(pair + triple, (a, b, a, b, c)):
+            want = float(sig(x, p))
+            assert got == pytest.approx(want, rel=1e-14, abs=0.0), (x, p)
+            assert np.sign(got) == np.sign(x)
+    assert all(np.isnan(v) for v in sig_pair(np.nan, a, b) + sig_triple(np.nan, a, b, c))
+
+
 def test_dual_quaternion_pose_composition():
     # q̂_ac = q̂_ab ∘ q̂_bc: rotations compose; positions add in the right frames
     q1, q2 = rand_q(), rand_q()

@@ -29,10 +29,10 @@ from pydantic import Field
 
 from sim_core.controllers._base import Controller
 from sim_core.controllers._euler_torque import euler_torque
-from sim_core.controllers.fast_finite_time_filter import RULES, filter_rate_scalar, sig_pair
+from sim_core.controllers.fast_finite_time_filter import RULES, filter_rate_scalar
 from sim_core.math.compiled import gufunc, kernel
 from sim_core.math.constraint_transform import constraint_scalar
-from sim_core.math.functions import clip_scalar
+from sim_core.math.functions import clip_scalar, sig_pair
 from sim_core.plants.quadrotor_attitude import measured_euler_rate, per_member
 from sim_core.registry import ComponentParams, register
 from sim_core.types import PosFloat, Vector3

@@ -25,40 +25,11 @@ from typing import Literal
 import numpy as np
 
 from sim_core.math.compiled import elementwise, kernel
+from sim_core.math.functions import sig_pair, sig_triple
 
 Chi3Rule = Literal["printed", "floor_chi1", "none"]
 #: the χ3 rules by the code the kernels take
 RULES: dict[str, int] = {"printed": 0, "floor_chi1": 1, "none": 2}
-
-
-@kernel
-def sig_pair(x, a, b):
-    """``(sig^a(x), sig^b(x))`` of one number with one logarithm, ``|x|^p = exp(p ln|x|)``
-    (sign(0) = 0, nan stays nan). The law raises each of its errors to two or three
-    exponents per evaluation; a logarithm and an exponential per power cost half of a
-    ``pow`` call each, and agree with :func:`~sim_core.math.functions.sig` to about 1e-15
-    (relative) over the errors the law sees."""
-    if x > 0.0:
-        ln = np.log(x)
-        return np.exp(a * ln), np.exp(b * ln)
-    if x < 0.0:
-        ln = np.log(-x)
-        return -np.exp(a * ln), -np.exp(b * ln)
-    z = x * 0.0
-    return z, z
-
-
-@kernel
-def sig_triple(x, a, b, c):
-    """``(sig^a(x), sig^b(x), sig^c(x))`` with one logarithm (see :func:`sig_pair`)."""
-    if x > 0.0:
-        ln = np.log(x)
-        return np.exp(a * ln), np.exp(b * ln), np.exp(c * ln)
-    if x < 0.0:
-        ln = np.log(-x)
-        return -np.exp(a * ln), -np.exp(b * ln), -np.exp(c * ln)
-    z = x * 0.0
-    return z, z, z
 
 
 @kernel

@@ -1,6 +1,7 @@
 """Elementwise nonlinear functions used by the finite-time and saturated laws.
 
-- ``sig(x, a) = |x|^a sign(x)`` (seed-000 §1, seed-001 §0, seed-002 Lemma 1), with sign(0) = 0.
+- ``sig(x, a) = |x|^a sign(x)`` (seed-000 §1, seed-001 §0, seed-002 Lemma 1), with sign(0) = 0;
+  ``sig_pair`` / ``sig_triple``: one number to two or three exponents with one logarithm.
 - ``saturate(x, limit)``: per-axis clip to ``[-limit, limit]`` (actuator saturation).
 - ``sat_linear(x, limit, slope)``: the clip of a linear function, ``clip(slope x, ±limit)``
   (seed-003's ``Sat``).
@@ -36,6 +37,36 @@ def sig_scalar(x: float, a: float) -> float:
 
 
 _sig = elementwise(2)(sig_scalar)
+
+
+@kernel
+def sig_pair(x, a, b):
+    """``(sig^a(x), sig^b(x))`` of one number with one logarithm, ``|x|^p = exp(p ln|x|)``
+    (sign(0) = 0, nan stays nan). Seed-001's law, filter and observer raise each of their
+    errors to two or three exponents per evaluation; a logarithm and an exponential per
+    power cost half of a ``pow`` call each, and agree with :func:`sig` to about 1e-15
+    (relative)."""
+    if x > 0.0:
+        ln = np.log(x)
+        return np.exp(a * ln), np.exp(b * ln)
+    if x < 0.0:
+        ln = np.log(-x)
+        return -np.exp(a * ln), -np.exp(b * ln)
+    z = x * 0.0
+    return z, z
+
+
+@kernel
+def sig_triple(x, a, b, c):
+    """``(sig^a(x), sig^b(x), sig^c(x))`` with one logarithm (see :func:`sig_pair`)."""
+    if x > 0.0:
+        ln = np.log(x)
+        return np.exp(a * ln), np.exp(b * ln), np.exp(c * ln)
+    if x < 0.0:
+        ln = np.log(-x)
+        return -np.exp(a * ln), -np.exp(b * ln), -np.exp(c * ln)
+    z = x * 0.0
+    return z, z, z
 
 
 def sig(x: ArrayLike, a: ArrayLike) -> NDArray[np.float64]:

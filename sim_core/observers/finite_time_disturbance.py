@@ -35,7 +35,7 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.math.compiled import elementwise, gufunc, kernel
-from sim_core.math.functions import sig_scalar
+from sim_core.math.functions import sig_pair
 from sim_core.observers._base import Observer
 from sim_core.plants.quadrotor_attitude import gyroscopic, measured_euler_rate, per_member
 from sim_core.registry import ComponentParams, register
@@ -64,9 +64,11 @@ def exponents(alpha):
 
 @kernel
 def rho_scalar(e1, e2, a1, a2, a1p, a2p, lam, lam_p, lam_pp):
-    """ρ(η_e) of eq. (10) for one axis, with the exponents of :func:`exponents`."""
-    return (lam * sig_scalar(e1, a1) + lam_p * sig_scalar(e1, a1p) + lam_pp * e1
-            + lam * sig_scalar(e2, a2) + lam_p * sig_scalar(e2, a2p) + lam_pp * e2)
+    """ρ(η_e) of eq. (10) for one axis, with the exponents of :func:`exponents` (each error
+    to its two exponents with one logarithm: :func:`~sim_core.math.functions.sig_pair`)."""
+    s1, s1p = sig_pair(e1, a1, a1p)
+    s2, s2p = sig_pair(e2, a2, a2p)
+    return lam * s1 + lam_p * s1p + lam_pp * e1 + lam * s2 + lam_p * s2p + lam_pp * e2
 
 
 @kernel
