@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from server.finite_json import dumps_finite
 from web.commands import (Compare, CommandError, Ensemble, Pause, Play, Reset, Set, Snapshot, Speed, Step, Toggle,
                           lab_command, parse_command, split_events)
 from web.session_history import SessionHistory
@@ -480,7 +481,7 @@ class LiveSession:
             self.render(dt_sim, draw_plots=(k % 3 == 0), sig=sig, sig_c=sig_c, sig_e=sig_e)
             if self.conn is not None:  # every frame (30 Hz) goes on to the WebSocket clients
                 with self.lock:
-                    self._send(self.frame(sig, sig_c, sig_e))
+                    self._send_frame(self.frame(sig, sig_c, sig_e))
             k += 1
             time.sleep(max(0.0, period - (time.perf_counter() - now)))
 
@@ -506,6 +507,12 @@ class LiveSession:
                 self._send(reply)
         except (EOFError, OSError):
             self.stop.set()
+
+    def _send_frame(self, frame: dict) -> None:
+        """A frame goes to the lab server as its JSON text, made here once: the server relays
+        the text to every viewer as it is (40 sessions' frames, 1,200 a second, would
+        otherwise be decoded and encoded again in the one server process)."""
+        self._send({"type": "frame", "clients": frame["clients"], "json": dumps_finite(frame)})
 
     def _send(self, msg: dict) -> None:
         try:

@@ -281,6 +281,9 @@ async def live_ws(websocket: WebSocket, sid: str, token: Optional[str] = None):
     async def pump():
         while True:
             msg = await q.get()
+            if isinstance(msg, str):  # a frame, as its session encoded it
+                await websocket.send_text(msg)
+                continue
             await websocket.send_json(msg)
             if msg.get("type") == "ended":
                 return

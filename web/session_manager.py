@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import asyncio
 import itertools
+import json
 import multiprocessing as mp
 import secrets
 import threading
@@ -20,7 +21,7 @@ class LabFull(Exception):
     pass
 
 
-def _offer(q: asyncio.Queue, msg: dict) -> None:
+def _offer(q: asyncio.Queue, msg: dict | str) -> None:
     """Queue a frame for a subscriber; a slow one loses old frames, never blocks the rest."""
     if q.full():
         try:
@@ -39,7 +40,8 @@ class Session:
     proc: Any
     conn: Any
     ports: tuple[int, int] = (0, 0)
-    frame: dict | None = None
+    frame_json: str | None = None  # the last frame, as the session encoded it
+    frame_clients: int = 0  # viewers of its Viser views, as that frame counted them
     alive: bool = True
     ended: str | None = None
     created: float = field(default_factory=time.time)
@@ -49,6 +51,18 @@ class Session:
     subscribers: list = field(default_factory=list)  # (loop, asyncio.Queue)
     replies: dict = field(default_factory=dict)
     send_lock: threading.Lock = field(default_factory=threading.Lock)
+    _parsed: tuple = (None, None)  # (frame_json, its dict), decoded when asked for
+
+    @property
+    def frame(self) -> dict | None:
+        """The last frame as a dict (decoded from its text the first time it is asked for:
+        the relay itself never decodes frames)."""
+        text, obj = self._parsed
+        if text is not self.frame_json:
+            text = self.frame_json
+            obj = json.loads(text) if text is not None else None
+            self._parsed = (text, obj)
+        return obj
 
 
 class SessionManager:
@@ -142,10 +156,10 @@ class SessionManager:
             except (EOFError, OSError):
                 break
             if msg.get("type") == "frame":
-                s.frame = msg
-                if msg.get("clients"):
+                s.frame_json, s.frame_clients = msg["json"], msg["clients"]
+                if s.frame_clients:
                     s.last_seen = time.time()
-                self._publish(s, msg)
+                self._publish(s, s.frame_json)
             elif msg.get("type") == "reply":
                 ev = s.replies.get(msg.get("id"))
                 if ev is not None:
@@ -160,7 +174,9 @@ class SessionManager:
         s.ended = why
         self._publish(s, {"type": "ended", "reason": why, "events": (s.frame or {}).get("events", [])})
 
-    def _publish(self, s: Session, msg: dict) -> None:
+    def _publish(self, s: Session, msg: dict | str) -> None:
+        """Queue ``msg`` for every subscriber: a frame as the session's JSON text, any other
+        message as a dict."""
         for loop, q in list(s.subscribers):
             try:
                 loop.call_soon_threadsafe(_offer, q, msg)
@@ -204,7 +220,7 @@ class SessionManager:
                     continue
                 if not s.proc.is_alive():
                     self._mark_dead(s, f"the session's worker process died (exit code {s.proc.exitcode})")
-                elif s.subscribers or (s.frame or {}).get("clients"):
+                elif s.subscribers or s.frame_clients:
                     s.last_seen = now
                 elif now - s.last_seen > self.idle_timeout:
                     self.close(s.id, f"idle for {self.idle_timeout:.0f} s")
