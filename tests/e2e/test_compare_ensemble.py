@@ -55,7 +55,10 @@ def test_compare_ghost_both_traces_and_share_replay(page, browser, lab):
     # pause, share, and the share link replays the comparison from its time on
     command(lab, sid, token, cmd="pause")
     final = state(lab, sid)
-    page.locator("#share-btn").click()
+    # the button's own click handler, dispatched in the page: a pointer click waits for the
+    # renderer's input pipeline, which software GL drawing two spacecraft can hold past 60 s
+    # on a busy machine (seen twice); the button is clicked as a pointer in test_live_lab
+    page.locator("#share-btn").dispatch_event("click")
     url = wait_for(lambda: page.locator("#share-url").inner_text().strip(), what="the share url")
     other = browser.new_page(viewport={"width": 1400, "height": 850})
     other.goto(url)
