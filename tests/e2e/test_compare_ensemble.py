@@ -11,7 +11,7 @@ import httpx
 import numpy as np
 from websockets.sync.client import connect
 
-from tests.e2e.conftest import ARTIFACTS
+from tests.e2e.conftest import ACTION_TIMEOUT, ARTIFACTS
 from tests.e2e.test_live_lab import VIEW_TIMEOUT, command, open_live, state, wait_for
 
 SCREENSHOTS = Path(__file__).resolve().parents[2] / "docs" / "screenshots"
@@ -61,6 +61,7 @@ def test_compare_ghost_both_traces_and_share_replay(page, browser, lab):
     page.locator("#share-btn").dispatch_event("click")
     url = wait_for(lambda: page.locator("#share-url").inner_text().strip(), what="the share url")
     other = browser.new_page(viewport={"width": 1400, "height": 850})
+    other.set_default_timeout(ACTION_TIMEOUT)  # as the fixture's pages
     other.goto(url)
     other.locator("#start").click()
     other.wait_for_url("**/live/*?token=*")

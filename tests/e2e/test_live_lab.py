@@ -11,7 +11,7 @@ import pytest
 
 from sim_core.catalog import entries
 from sim_core.math import mrp_from_quat
-from tests.e2e.conftest import ARTIFACTS
+from tests.e2e.conftest import ACTION_TIMEOUT, ARTIFACTS
 
 VIEW_TIMEOUT = 60_000  # ms: the Viser client compiles its shaders in software
 
@@ -133,6 +133,7 @@ def test_panel_fault_controller_share_and_presenter(page, browser, lab):
     url = wait_for(lambda: page.locator("#share-url").inner_text().strip(), what="the share url")
     assert "/s/" in url
     other = browser.new_page(viewport={"width": 1400, "height": 850})
+    other.set_default_timeout(ACTION_TIMEOUT)  # as the fixture's pages
     other.goto(url)
     other.locator("#start").click()
     other.wait_for_url("**/live/*?token=*")
@@ -150,6 +151,7 @@ def test_panel_fault_controller_share_and_presenter(page, browser, lab):
 
     # the presenter view watches but cannot change the session
     viewer = browser.new_page(viewport={"width": 1400, "height": 850})
+    viewer.set_default_timeout(ACTION_TIMEOUT)  # as the fixture's pages
     viewer.goto(f"{lab.url}/live/{sid}/view")
     vf = viewer.frame_locator("#viewer")
     vf.get_by_text("presenter view: watching only").wait_for(timeout=VIEW_TIMEOUT)
