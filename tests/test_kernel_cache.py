@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -53,19 +54,21 @@ def _kernel_dirs(cache_home: Path) -> list[Path]:
 
 
 def test_concurrent_cold_starts_all_succeed(tmp_path):
-    """Three rounds: an empty cache, four processes at the same moment, then two more."""
-    for rnd in range(3):
-        home = tmp_path / f"round{rnd}"
-        env = _env(home)
-        first = [_start(PEER, env) for _ in range(4)]
-        for i, p in enumerate(first):
-            _assert_peer(_finish(p, f"round {rnd} process {i}")["summary"], f"round {rnd} process {i}")
-        then = [_start(PEER, env), _start("demos/spacecraft_slew", env)]
-        _assert_peer(_finish(then[0], f"round {rnd} later peer")["summary"], f"round {rnd} later peer")
-        assert _finish(then[1], f"round {rnd} slew")["summary"]["status"] == "done"
-        # the cache lives in the user's cache folder, sealed by its manifest, never in the tree
-        (d,) = _kernel_dirs(home)
-        assert (d / "MANIFEST.json").exists() and any(d.rglob("*.nbi"))
+    """An empty cache, four processes at the same moment, then two more (one of them a
+    scenario of another loop). The same race runs again in every cold-cache test below: seven
+    processes building two loops at once (test_every_bundled_plant_and_law_leaves_the_cache_sealed)
+    and twenty jobs on a cold server (tests/server/test_cold_start.py)."""
+    home = tmp_path / "home"
+    env = _env(home)
+    first = [_start(PEER, env) for _ in range(4)]
+    for i, p in enumerate(first):
+        _assert_peer(_finish(p, f"process {i}")["summary"], f"process {i}")
+    then = [_start(PEER, env), _start("demos/quadrotor_step", env)]
+    _assert_peer(_finish(then[0], "later peer")["summary"], "later peer")
+    assert _finish(then[1], "quadrotor")["summary"]["status"] == "done"
+    # the cache lives in the user's cache folder, sealed by its manifest, never in the tree
+    (d,) = _kernel_dirs(home)
+    assert (d / "MANIFEST.json").exists() and any(d.rglob("*.nbi"))
     assert not (ROOT / ".numba_cache").exists()
 
 
@@ -78,8 +81,6 @@ def sealed_cache(tmp_path_factory):
 
 
 def _copy_of(sealed: Path, dest: Path) -> Path:
-    import shutil
-
     shutil.copytree(sealed, dest)
     (d,) = _kernel_dirs(dest)
     return d
@@ -133,18 +134,23 @@ def test_flipped_byte_in_a_loop_rebuilds_that_loop_only(sealed_cache, tmp_path):
 
 def test_leftovers_of_a_killed_loop_build_are_never_loaded(sealed_cache, tmp_path):
     """A loop's files without their manifest (its build was killed after numba wrote them):
-    here another function's machine code under the wheeled loop's names, which would crash a
+    here another function's machine code under the quadrotor loop's names, which would crash a
     process that loaded it. The run removes them and builds the loop."""
+    from sim_core.kernel_cache import PARTS
+
     d = _copy_of(sealed_cache, tmp_path / "home")
     rigid = _data_files(d, "rigid_spacecraft")[-1]
     index = rigid.with_name(rigid.name.replace(".1.nbc", ".nbi"))
     for f in (rigid, index):
-        (f.parent / f.name.replace("rigid_spacecraft", "wheeled_spacecraft")).write_bytes(f.read_bytes())
+        (f.parent / f.name.replace("rigid_spacecraft", "quadrotor_attitude")).write_bytes(f.read_bytes())
+    assert _data_files(d, "quadrotor_attitude")  # planted where the quadrotor loop's files go
     core = (d / "MANIFEST.json").read_bytes()
-    r = _finish(_start("hu2017/case_c", _env(tmp_path / "home")), "run over a killed loop build")
+    r = _finish(_start("demos/quadrotor_step", _env(tmp_path / "home")), "run over a killed loop build")
     assert r["summary"]["status"] == "done" and r["summary"]["compiled"] is True
     assert "moved aside" not in r["stderr"] and (d / "MANIFEST.json").read_bytes() == core
-    assert _sealed_state(tmp_path / "home")[:3] == [None, None, None]
+    state = _sealed_state(tmp_path / "home")
+    assert state[0] is None and state[1 + PARTS.index("rigid_spacecraft")] is None
+    assert state[1 + PARTS.index("quadrotor_attitude")] is None
 
 
 def test_flipped_byte_in_cache_is_rebuilt(sealed_cache, tmp_path):
@@ -224,10 +230,18 @@ def test_every_bundled_plant_and_law_leaves_the_cache_sealed(sealed_cache, tmp_p
     assert (d / "MANIFEST.json").read_bytes() == before
 
 
-def test_cache_dir_option_and_variable(tmp_path):
+def test_cache_dir_option(sealed_cache, tmp_path):
+    """``--cache-dir`` is where the run looks for its kernels: a sealed cache planted there is
+    used (its manifest's last-used time moves), and nothing is written to the user's cache."""
     target = tmp_path / "elsewhere"
+    shutil.copytree(sealed_cache / "attitude-lab", target)
+    (manifest,) = target.glob("kernels/*/MANIFEST.json")
+    os.utime(manifest, (time.time() - 86400,) * 2)
+    before = manifest.stat().st_mtime
     r = subprocess.run([sys.executable, "-m", "attlab.cli", "run", PEER, "--json", "--cache-dir", str(target)],
                        cwd=ROOT, env=_env(tmp_path / "home"), capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
-    assert list(target.glob("kernels/*/MANIFEST.json"))
+    _assert_peer(json.loads(r.stdout), "run with --cache-dir")
+    assert manifest.stat().st_mtime > before + 3600
+    assert list(target.glob("kernels/*/MANIFEST.rigid_spacecraft.json")) == [manifest.with_name("MANIFEST.rigid_spacecraft.json")]
     assert not (tmp_path / "home").exists()
