@@ -210,23 +210,52 @@ def test_build_killed_half_way_is_rebuilt(tmp_path):
     _assert_peer(r["summary"], "run after a killed build")
 
 
-def test_every_bundled_plant_and_law_leaves_the_cache_sealed(sealed_cache, tmp_path):
-    """No kernel is compiled outside a lock: after runs of every plant kind, observer, sensor
-    model and compiled law (two loops built at once by two processes), the core still matches
-    the manifest its build wrote, and every loop matches its own."""
+def _file_digests(d: Path) -> dict[str, str]:
+    import hashlib
+
+    return {f.relative_to(d).as_posix(): hashlib.sha256(f.read_bytes()).hexdigest() for f in sorted(d.rglob("*"))
+            if f.is_file()}
+
+
+def test_every_bundled_plant_and_law_runs_without_writing_to_a_sealed_cache(tmp_path):
+    """No kernel is compiled outside a build: on a copy of the suite's cache (the core and
+    every loop sealed, tests/conftest.py), runs of every plant kind, observer, sensor model and
+    compiled law, seven processes at once, leave every file of it as it was. (A kernel compiled
+    on first use at run time would add its machine code to the cache, unlocked.)"""
+    from sim_core import kernel_cache
+    from sim_core.kernel_cache import PARTS
+
     home = tmp_path / "home"
-    d = _copy_of(sealed_cache, home)
-    before = (d / "MANIFEST.json").read_bytes()
+    d = home / "attitude-lab" / "kernels" / kernel_cache.cache_dir().name
+    shutil.copytree(kernel_cache.cache_dir(), d)
+    before = _file_digests(d)
+    assert _sealed_state(home) == [None] * (1 + len(PARTS))  # the core and every loop
     # dong2016/dff's recorded sliding variables call the DFF law's batched ufunc, which is
     # built with the relative-pose loop (kernel_cache.PART_UFUNCS), not with the core
     procs = [_start(s, _env(home)) for s in ("demos/quadrotor_step", "demos/formation_sync", "demos/chaser_approach",
                                              "hu2017/noise", "hu2011/normal", "peers/basilisk_mrp_feedback",
                                              "dong2016/dff")]
     for p in procs:
-        assert _finish(p, "a bundled run")["summary"]["status"] in ("done", "diverged")
+        r = _finish(p, "a bundled run")
+        assert r["summary"]["status"] in ("done", "diverged") and r["summary"]["compiled"] is True, r["summary"]
+    after = _file_digests(d)
+    assert sorted(set(after) ^ set(before)) == [] and [f for f in before if before[f] != after[f]] == []
+
+
+def test_two_loops_built_at_once_leave_the_cache_sealed(sealed_cache, tmp_path):
+    """Two processes building two loops at the same moment, each under its own lock, on a core
+    that is sealed already: the core still matches its manifest, and each loop its own."""
     from sim_core.kernel_cache import PARTS
 
-    assert _sealed_state(home) == [None] * (1 + len(PARTS))  # the core and every loop
+    home = tmp_path / "home"
+    d = _copy_of(sealed_cache, home)
+    before = (d / "MANIFEST.json").read_bytes()
+    procs = [_start(s, _env(home)) for s in ("demos/quadrotor_step", "demos/formation_sync")]
+    for p in procs:
+        assert _finish(p, "a run building its loop")["summary"]["compiled"] is True
+    state = dict(zip(("core",) + PARTS, _sealed_state(home)))
+    assert {k: state[k] for k in ("core", "rigid_spacecraft", "quadrotor_attitude", "spacecraft_formation")} == \
+        dict.fromkeys(("core", "rigid_spacecraft", "quadrotor_attitude", "spacecraft_formation"))
     assert (d / "MANIFEST.json").read_bytes() == before
 
 
