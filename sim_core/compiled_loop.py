@@ -70,6 +70,8 @@ def ready(loop: ModuleType) -> ModuleType:
     """``loop`` with its kernels loadable: built and sealed in the kernel cache the first time
     any process on this machine runs it (:func:`sim_core.kernel_cache.part_ready`), with the
     batched ufuncs of its plant family's laws (:class:`~sim_core.math.compiled.PartGufunc`)."""
+    if kernel_cache.part_loaded(part_name(loop)):  # every segment asks: answered first
+        return loop
     from numba.core.dispatcher import Dispatcher
 
     dispatchers = [v for v in vars(loop).values()

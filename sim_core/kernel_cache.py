@@ -279,6 +279,11 @@ def _lock(path: str):
     return lock
 
 
+def part_loaded(part: str) -> bool:
+    """Whether this process has made the loop ``part`` loadable already (:func:`part_ready`)."""
+    return part in _state.get("parts", ())  # type: ignore[operator]
+
+
 def part_ready(part: str, warm: Callable[[], None], dispatchers: Iterable = ()) -> None:
     """Make the compiled loop ``part`` loadable in this process: sealed already, or built now
     under its lock by calling ``warm`` (which compiles it once), then sealed. Should the core
