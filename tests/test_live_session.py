@@ -50,39 +50,3 @@ def test_a_frame_crosses_to_the_server_as_strict_json_text_decoded_only_when_ask
     s._send_frame(s.frame())
     relay.frame_json = there.recv()["json"]
     assert relay.frame["step"] == 8  # a new frame's text is decoded anew
-
-
-def test_a_command_is_answered_with_a_frame_at_once_not_at_the_next_tick(scenario_doc, monkeypatch):
-    """Between frames the session waits on its pipe: a command arriving mid-period is applied
-    and its effect sent in a frame right away (here the period is 5 s, so a frame that waited
-    for the next tick would come 5 s after the one before)."""
-    import multiprocessing as mp
-    import threading
-    import time
-
-    from server.finite_json import loads_finite
-    from web import live_session
-
-    monkeypatch.setattr(live_session, "FRAME_HZ", 0.2)
-    here, there = mp.Pipe()
-    s = LiveSession(scenario_doc("hu2017/case_c"), seed=None, conn=here)
-    s.servers = s.scenes = s.plots = []  # no Viser servers: the frame loop alone
-    loop = threading.Thread(target=s.serve_forever, daemon=True)
-    loop.start()
-    try:
-        assert there.poll(30), "no first frame"
-        first = there.recv()
-        assert first["type"] == "frame" and loads_finite(first["json"])["switches"]["observer"] is True
-        t0 = time.monotonic()
-        there.send({"cmd": "set", "path": "observer", "value": False, "id": 7})
-        got = {}
-        while set(got) != {"reply", "frame"}:
-            assert there.poll(max(0.0, 2.5 - (time.monotonic() - t0))), f"only {sorted(got)} within 2.5 s"
-            msg = there.recv()
-            got[msg["type"]] = msg
-        assert got["reply"]["ok"] is True and got["reply"]["id"] == 7
-        assert loads_finite(got["frame"]["json"])["switches"]["observer"] is False
-    finally:
-        there.send({"cmd": "shutdown"})
-        loop.join(timeout=10)
-    assert not loop.is_alive()

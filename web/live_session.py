@@ -483,19 +483,7 @@ class LiveSession:
                 with self.lock:
                     self._send_frame(self.frame(sig, sig_c, sig_e))
             k += 1
-            self._wait(max(0.0, period - (time.perf_counter() - now)))
-
-    def _wait(self, seconds: float) -> None:
-        """Sleep until the next frame is due, or until a command arrives: a command is applied
-        and its effect sent in a frame at once, not at the next 1/30 s tick (what a toggle
-        waits for no longer depends on where in the frame period it came)."""
-        if self.conn is None:
-            time.sleep(seconds)
-            return
-        try:
-            self.conn.poll(seconds)
-        except (EOFError, OSError):
-            self.stop.set()
+            time.sleep(max(0.0, period - (time.perf_counter() - now)))
 
     def _poll_commands(self) -> None:
         if self.conn is None:
