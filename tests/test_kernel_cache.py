@@ -55,9 +55,9 @@ def _kernel_dirs(cache_home: Path) -> list[Path]:
 
 def test_concurrent_cold_starts_all_succeed(tmp_path):
     """An empty cache, four processes at the same moment, then two more (one of them a
-    scenario of another loop). The same race runs again in every cold-cache test below: seven
-    processes building two loops at once (test_every_bundled_plant_and_law_leaves_the_cache_sealed)
-    and twenty jobs on a cold server (tests/server/test_cold_start.py)."""
+    scenario of another loop). Races of the same kind run in other tests: two processes
+    building two loops at once (test_two_loops_built_at_once_leave_the_cache_sealed), and
+    twenty jobs on a cold server (tests/server/test_cold_start.py)."""
     home = tmp_path / "home"
     env = _env(home)
     first = [_start(PEER, env) for _ in range(4)]
