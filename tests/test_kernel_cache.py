@@ -101,6 +101,13 @@ def _sealed_state(home: Path) -> list:
     return _last_list(out.stdout)
 
 
+def _sealed_by_part(home: Path) -> dict[str, str | None]:
+    """:func:`_sealed_state` by name: "core" and each loop, None where sealed."""
+    from sim_core.kernel_cache import PARTS
+
+    return dict(zip(("core",) + PARTS, _sealed_state(home)))
+
+
 def _last_list(text: str) -> list:
     import ast
 
@@ -136,8 +143,6 @@ def test_leftovers_of_a_killed_loop_build_are_never_loaded(sealed_cache, tmp_pat
     """A loop's files without their manifest (its build was killed after numba wrote them):
     here another function's machine code under the quadrotor loop's names, which would crash a
     process that loaded it. The run removes them and builds the loop."""
-    from sim_core.kernel_cache import PARTS
-
     d = _copy_of(sealed_cache, tmp_path / "home")
     rigid = _data_files(d, "rigid_spacecraft")[-1]
     index = rigid.with_name(rigid.name.replace(".1.nbc", ".nbi"))
@@ -148,9 +153,8 @@ def test_leftovers_of_a_killed_loop_build_are_never_loaded(sealed_cache, tmp_pat
     r = _finish(_start("demos/quadrotor_step", _env(tmp_path / "home")), "run over a killed loop build")
     assert r["summary"]["status"] == "done" and r["summary"]["compiled"] is True
     assert "moved aside" not in r["stderr"] and (d / "MANIFEST.json").read_bytes() == core
-    state = _sealed_state(tmp_path / "home")
-    assert state[0] is None and state[1 + PARTS.index("rigid_spacecraft")] is None
-    assert state[1 + PARTS.index("quadrotor_attitude")] is None
+    state = _sealed_by_part(tmp_path / "home")
+    assert [state[k] for k in ("core", "rigid_spacecraft", "quadrotor_attitude")] == [None] * 3, state
 
 
 def test_flipped_byte_in_cache_is_rebuilt(sealed_cache, tmp_path):
@@ -245,32 +249,33 @@ def test_every_bundled_plant_and_law_runs_without_writing_to_a_sealed_cache(tmp_
 def test_two_loops_built_at_once_leave_the_cache_sealed(sealed_cache, tmp_path):
     """Two processes building two loops at the same moment, each under its own lock, on a core
     that is sealed already: the core still matches its manifest, and each loop its own."""
-    from sim_core.kernel_cache import PARTS
-
     home = tmp_path / "home"
     d = _copy_of(sealed_cache, home)
     before = (d / "MANIFEST.json").read_bytes()
     procs = [_start(s, _env(home)) for s in ("demos/quadrotor_step", "demos/formation_sync")]
     for p in procs:
         assert _finish(p, "a run building its loop")["summary"]["compiled"] is True
-    state = dict(zip(("core",) + PARTS, _sealed_state(home)))
-    assert {k: state[k] for k in ("core", "rigid_spacecraft", "quadrotor_attitude", "spacecraft_formation")} == \
-        dict.fromkeys(("core", "rigid_spacecraft", "quadrotor_attitude", "spacecraft_formation"))
+    state = _sealed_by_part(home)
+    sealed = ("core", "rigid_spacecraft", "quadrotor_attitude", "spacecraft_formation")
+    assert [state[k] for k in sealed] == [None] * len(sealed), state
     assert (d / "MANIFEST.json").read_bytes() == before
 
 
 def test_cache_dir_option(sealed_cache, tmp_path):
     """``--cache-dir`` is where the run looks for its kernels: a sealed cache planted there is
-    used (its manifest's last-used time moves), and nothing is written to the user's cache."""
+    used as it is (its manifest's last-used stamp, planted at 2000-01-01, is renewed; no file
+    is rebuilt), and nothing is written to the user's cache."""
     target = tmp_path / "elsewhere"
     shutil.copytree(sealed_cache / "attitude-lab", target)
     (manifest,) = target.glob("kernels/*/MANIFEST.json")
-    os.utime(manifest, (time.time() - 86400,) * 2)
-    before = manifest.stat().st_mtime
+    planted = 946684800  # 2000-01-01 00:00 UTC
+    os.utime(manifest, (planted, planted))
+    files = _file_digests(manifest.parent)
     r = subprocess.run([sys.executable, "-m", "attlab.cli", "run", PEER, "--json", "--cache-dir", str(target)],
                        cwd=ROOT, env=_env(tmp_path / "home"), capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
     _assert_peer(json.loads(r.stdout), "run with --cache-dir")
-    assert manifest.stat().st_mtime > before + 3600
+    assert manifest.stat().st_mtime != planted  # read and stamped as used by this run
+    assert _file_digests(manifest.parent) == files
     assert list(target.glob("kernels/*/MANIFEST.rigid_spacecraft.json")) == [manifest.with_name("MANIFEST.rigid_spacecraft.json")]
     assert not (tmp_path / "home").exists()
