@@ -176,6 +176,23 @@ def test_sig_pair_and_triple_agree_with_sig():
     assert all(np.isnan(v) for v in sig_pair(np.nan, a, b) + sig_triple(np.nan, a, b, c))
 
 
+def test_square_root_power_and_mirrored_pair_agree_with_sig():
+    """The exponent 1.5 taken as |x| sqrt|x| (abs_pow) and the pair (a, 2 - a) taken with one
+    power (sig_mirror) give the powers of sig() to 1e-14 (relative), with sign(0) = 0 and nan
+    kept, over errors from 1e-12 to 1e3 of either sign."""
+    from sim_core.math.functions import sig_mirror, sig_pair, sig_triple
+
+    rng = np.random.default_rng(4)
+    xs = np.concatenate([rng.choice([-1, 1], 200) * 10 ** rng.uniform(-12, 3, 200), [0.0, -0.0]])
+    a = 0.7 / 1.3  # seed-001's α1 for α = 0.7
+    for x in xs:
+        got = sig_pair(x, 0.7, 1.5) + sig_triple(x, 1.5, 0.7, 1.5) + sig_mirror(x, a)
+        for g, p in zip(got, (0.7, 1.5, 1.5, 0.7, 1.5, a, 2.0 - a)):
+            assert g == pytest.approx(float(sig(x, p)), rel=1e-14, abs=0.0), (x, p)
+            assert np.sign(g) == np.sign(x)
+    assert all(np.isnan(v) for v in sig_pair(np.nan, 0.7, 1.5) + sig_mirror(np.nan, a))
+
+
 def test_dual_quaternion_pose_composition():
     # q̂_ac = q̂_ab ∘ q̂_bc: rotations compose; positions add in the right frames
     q1, q2 = rand_q(), rand_q()

@@ -194,7 +194,7 @@ def _segment(x, gains, ref, Jd, d, obs_par, frozen, u_held, rec_x, rec_u, div_st
 def warm() -> None:
     """Compile (or load) the segment kernel by calling it once on one member at rest."""
     x = np.zeros((1, 9))
-    _segment(x, np.ones((1, 14)), np.zeros((1, 3)), np.ones((1, 3)), np.zeros((1, 3)), np.ones((1, 9)),
+    _segment(x, np.ones((1, 14)), np.zeros((1, 3)), np.ones((1, 3)), np.zeros((1, 3)), np.ones((1, 8)),
              np.zeros(1, dtype=bool), np.zeros((1, 3)), np.empty((1, 1, 9)), np.empty((1, 1, 3)),
              np.full(1, -1, dtype=np.int64), np.zeros(1, dtype=np.int64),
              1, 0, 0, CONSTRAINED, 0, 6, np.zeros((0, 0)), np.zeros((0, 0)), np.zeros(0), np.zeros((0, 0)), 3,
@@ -300,13 +300,13 @@ def _derivative(xs, u, law, rule, nu_at, mode, sampled, g, ref, Jd, d, M, A, lim
         e1, e2 = obs_at[0], obs_at[1]
         for i in range(3):
             dx[e1 + i] = xs[e2 + i]
-            dx[e2 + i] = -rho_scalar(xs[e1 + i], xs[e2 + i], par[2], par[3], par[4], par[5], par[6], par[7], par[8])
+            dx[e2 + i] = -rho_scalar(xs[e1 + i], xs[e2 + i], par[2], par[3], par[4], par[5], par[6], par[7])
     elif obs_kind == FILTERED_OBSERVER:
         xa, xa_dot, eta_hat1, eta_hat2, z = obs_at[0], obs_at[1], obs_at[2], obs_at[3], obs_at[4]
         for i in range(3):
             xa_ddot, eta_hat2_dot, z_dot = filtered_rates_scalar(
                 xs[i], x2[i], xs[xa + i], xs[xa_dot + i], xs[eta_hat1 + i], xs[eta_hat2 + i], xs[z + i], tau[i], Jd[i],
-                par[0], par[1], par[2], par[3], par[4], par[5], par[6], par[7], par[8])
+                par[0], par[1], par[2], par[3], par[4], par[5], par[6], par[7])
             dx[xa + i] = xs[xa_dot + i]
             dx[xa_dot + i] = xa_ddot
             dx[eta_hat1 + i] = xs[eta_hat2 + i]

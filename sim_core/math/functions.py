@@ -1,7 +1,8 @@
 """Elementwise nonlinear functions used by the finite-time and saturated laws.
 
 - ``sig(x, a) = |x|^a sign(x)`` (seed-000 §1, seed-001 §0, seed-002 Lemma 1), with sign(0) = 0;
-  ``sig_pair`` / ``sig_triple``: one number to two or three exponents with one logarithm.
+  ``sig_pair`` / ``sig_triple``: one number to two or three exponents with one logarithm;
+  ``sig_mirror``: one number to the exponents ``a`` and ``2 - a`` with one power.
 - ``saturate(x, limit)``: per-axis clip to ``[-limit, limit]`` (actuator saturation).
 - ``sat_linear(x, limit, slope)``: the clip of a linear function, ``clip(slope x, ±limit)``
   (seed-003's ``Sat``).
@@ -40,18 +41,30 @@ _sig = elementwise(2)(sig_scalar)
 
 
 @kernel
+def abs_pow(ax, ln, p):
+    """``|x|^p`` from ``ax = |x| > 0`` and ``ln = ln|x|``: ``exp(p ln|x|)``, except
+    ``p = 1.5``, taken as ``|x| sqrt|x|`` (seed-001's χ2 = 1.5 of Table 2: a square root
+    costs a fraction of an exponential, and rounds once instead of carrying the
+    logarithm's error times 1.5)."""
+    if p == 1.5:
+        return ax * np.sqrt(ax)
+    return np.exp(p * ln)
+
+
+@kernel
 def sig_pair(x, a, b):
     """``(sig^a(x), sig^b(x))`` of one number with one logarithm, ``|x|^p = exp(p ln|x|)``
-    (sign(0) = 0, nan stays nan). Seed-001's law, filter and observer raise each of their
-    errors to two or three exponents per evaluation; a logarithm and an exponential per
-    power cost half of a ``pow`` call each, and agree with :func:`sig` to about 1e-15
-    (relative)."""
+    (:func:`abs_pow`; sign(0) = 0, nan stays nan). Seed-001's law, filter and observer
+    raise each of their errors to two or three exponents per evaluation; a logarithm and
+    an exponential per power cost half of a ``pow`` call each, and agree with :func:`sig`
+    to about 1e-15 (relative)."""
     if x > 0.0:
         ln = np.log(x)
-        return np.exp(a * ln), np.exp(b * ln)
+        return abs_pow(x, ln, a), abs_pow(x, ln, b)
     if x < 0.0:
-        ln = np.log(-x)
-        return -np.exp(a * ln), -np.exp(b * ln)
+        ax = -x
+        ln = np.log(ax)
+        return -abs_pow(ax, ln, a), -abs_pow(ax, ln, b)
     z = x * 0.0
     return z, z
 
@@ -61,12 +74,29 @@ def sig_triple(x, a, b, c):
     """``(sig^a(x), sig^b(x), sig^c(x))`` with one logarithm (see :func:`sig_pair`)."""
     if x > 0.0:
         ln = np.log(x)
-        return np.exp(a * ln), np.exp(b * ln), np.exp(c * ln)
+        return abs_pow(x, ln, a), abs_pow(x, ln, b), abs_pow(x, ln, c)
     if x < 0.0:
-        ln = np.log(-x)
-        return -np.exp(a * ln), -np.exp(b * ln), -np.exp(c * ln)
+        ax = -x
+        ln = np.log(ax)
+        return -abs_pow(ax, ln, a), -abs_pow(ax, ln, b), -abs_pow(ax, ln, c)
     z = x * 0.0
     return z, z, z
+
+
+@kernel
+def sig_mirror(x, a):
+    """``(sig^a(x), sig^(2-a)(x))`` with one power: ``sig^(2-a)(x) = x|x| / |x|^a``
+    (seed-001's observer gain (10) pairs α1 with α1' = 2 - α1; a division costs a fraction
+    of the second exponential). sign(0) = 0, nan stays nan; past |x| ≈ 1e154, where ``x|x|``
+    overflows, a state is diverged anyway."""
+    if x > 0.0:
+        s = np.exp(a * np.log(x))
+        return s, x * x / s
+    if x < 0.0:
+        s = np.exp(a * np.log(-x))
+        return -s, -(x * x) / s
+    z = x * 0.0
+    return z, z
 
 
 def sig(x: ArrayLike, a: ArrayLike) -> NDArray[np.float64]:

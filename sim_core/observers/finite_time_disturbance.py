@@ -35,7 +35,7 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.math.compiled import elementwise, gufunc, kernel
-from sim_core.math.functions import sig_pair
+from sim_core.math.functions import sig_mirror, sig_pair
 from sim_core.observers._base import Observer
 from sim_core.plants.quadrotor_attitude import gyroscopic, measured_euler_rate, per_member
 from sim_core.registry import ComponentParams, register
@@ -58,15 +58,17 @@ class FiniteTimeDisturbanceObserverParams(ComponentParams):
 
 
 def exponents(alpha):
-    """(α1, α2, α1', α2') of eq. (10)."""
+    """(α1, α2, α1', α2') of eq. (10); α1 + α1' = 2 for every α."""
     return alpha / (2 - alpha), alpha, (4 - 3 * alpha) / (2 - alpha), (4 - 3 * alpha) / (3 - 2 * alpha)
 
 
 @kernel
-def rho_scalar(e1, e2, a1, a2, a1p, a2p, lam, lam_p, lam_pp):
-    """ρ(η_e) of eq. (10) for one axis, with the exponents of :func:`exponents` (each error
-    to its two exponents with one logarithm: :func:`~sim_core.math.functions.sig_pair`)."""
-    s1, s1p = sig_pair(e1, a1, a1p)
+def rho_scalar(e1, e2, a1, a2, a2p, lam, lam_p, lam_pp):
+    """ρ(η_e) of eq. (10) for one axis, with the exponents of :func:`exponents` but α1', which
+    (10) makes 2 - α1: ``e1`` to α1 and α1' with one power
+    (:func:`~sim_core.math.functions.sig_mirror`), ``e2`` to α2 and α2' with one logarithm
+    (:func:`~sim_core.math.functions.sig_pair`)."""
+    s1, s1p = sig_mirror(e1, a1)
     s2, s2p = sig_pair(e2, a2, a2p)
     return lam * s1 + lam_p * s1p + lam_pp * e1 + lam * s2 + lam_p * s2p + lam_pp * e2
 
@@ -81,30 +83,31 @@ def filtered_estimate_scalar(x2, xa_dot, z, eta_hat2, g, gamma1, Tf):
 
 @kernel
 def filtered_rates_scalar(x1, x2, xa, xa_dot, eta_hat1, eta_hat2, z, torque, J, gamma1, Tf,
-                          a1, a2, a1p, a2p, lam, lam_p, lam_pp):
+                          a1, a2, a2p, lam, lam_p, lam_pp):
     """``(ẍa, η̂̇2, ż)`` of eqs. (7)-(9) for one axis with the filtered η̇2 (``torque``: that
     axis of the body torque the plant received; ẋa = xa_dot, η̂̇1 = η̂2 need no kernel)."""
     xa_ddot = -gamma1 * xa_dot + torque / J
     eta1 = x1 - xa
     eta2 = x2 - xa_dot
     eta2_dot = (eta2 - z) / Tf
-    return xa_ddot, eta2_dot + rho_scalar(eta1 - eta_hat1, eta2 - eta_hat2, a1, a2, a1p, a2p, lam, lam_p, lam_pp), eta2_dot
+    return xa_ddot, eta2_dot + rho_scalar(eta1 - eta_hat1, eta2 - eta_hat2, a1, a2, a2p, lam, lam_p, lam_pp), eta2_dot
 
 
-_rho = elementwise(9)(rho_scalar)
+_rho = elementwise(8)(rho_scalar)
 _filtered_estimate = elementwise(7)(filtered_estimate_scalar)
 
 
-@gufunc("(),(),(),(),(),(),(),(),(),(),(),(),(),(),(),(),(),()->(),(),()")
-def _filtered_rates(x1, x2, xa, xa_dot, eta_hat1, eta_hat2, z, torque, J, gamma1, Tf, a1, a2, a1p, a2p, lam, lam_p,
+@gufunc("(),(),(),(),(),(),(),(),(),(),(),(),(),(),(),(),()->(),(),()")
+def _filtered_rates(x1, x2, xa, xa_dot, eta_hat1, eta_hat2, z, torque, J, gamma1, Tf, a1, a2, a2p, lam, lam_p,
                     lam_pp, xa_ddot, eta_hat2_dot, z_dot):
     xa_ddot[0], eta_hat2_dot[0], z_dot[0] = filtered_rates_scalar(
-        x1, x2, xa, xa_dot, eta_hat1, eta_hat2, z, torque, J, gamma1, Tf, a1, a2, a1p, a2p, lam, lam_p, lam_pp)
+        x1, x2, xa, xa_dot, eta_hat1, eta_hat2, z, torque, J, gamma1, Tf, a1, a2, a2p, lam, lam_p, lam_pp)
 
 
 def rho(e1: np.ndarray, e2: np.ndarray, alpha, lam, lam_p, lam_pp) -> np.ndarray:
     """ρ(η_e) of eq. (10)."""
-    return _rho(e1, e2, *exponents(alpha), lam, lam_p, lam_pp)
+    a1, a2, _, a2p = exponents(alpha)
+    return _rho(e1, e2, a1, a2, a2p, lam, lam_p, lam_pp)
 
 
 @register("observer")
@@ -140,10 +143,12 @@ class FiniteTimeDisturbanceObserver(Observer):
         return measured_euler_rate(meas)[1]
 
     def gains(self, like: np.ndarray) -> tuple[np.ndarray, ...]:
-        """``(γ1, T_f, α1, α2, α1', α2', λ, λ', λ'')`` per member, shaped to broadcast against
-        ``like`` (a state block, possibly with a recording axis)."""
-        return tuple(per_member(v, like) for v in (self.gamma1, self.Tf, *exponents(self.alpha), self.lam,
-                                                     self.lam_p, self.lam_pp))
+        """``(γ1, T_f, α1, α2, α2', λ, λ', λ'')`` per member (α1' = 2 - α1 is implied:
+        :func:`rho_scalar`), shaped to broadcast against ``like`` (a state block, possibly with
+        a recording axis)."""
+        a1, a2, _, a2p = exponents(self.alpha)
+        return tuple(per_member(v, like) for v in (self.gamma1, self.Tf, a1, a2, a2p, self.lam, self.lam_p,
+                                                     self.lam_pp))
 
     def estimate(self, states, meas):
         if self.exact:
