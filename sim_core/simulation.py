@@ -248,8 +248,12 @@ class Simulation:
                     meas["disturbance_true"] = self.disturbance(t)
         return meas, est
 
-    def _deriv(self, t: float, x: np.ndarray):
-        plant_s, lag, obs_s, ctrl_s = self._split(x)
+    def _stage(self, t: float, x: np.ndarray) -> tuple[dict[str, Any], tuple, np.ndarray]:
+        """The stage-1 signals at ``(t, x)`` (``aux``: truth, measurement, estimate, command,
+        actuator stages, plant input, disturbance, the active law's states), the state's blocks
+        and the actuators' demand: everything :meth:`_deriv` adds the derivatives to, and all
+        that :meth:`signals_now` needs (a live frame asks for it 30 times a second)."""
+        plant_s, lag, obs_s, ctrl_s = blocks = self._split(x)
         truth = self.plant.truth(plant_s)
         meas, est = self._measure(t, truth, obs_s)
         if self.ctrl_every is None:
@@ -262,6 +266,14 @@ class Simulation:
         delivered = self.chain.output(self.t, demand, lag)
         u_plant = self.chain.to_plant(delivered)
         d = self.disturbance(t)
+        aux = {"truth": truth, "meas": meas, "est": est, "command": u_cmd, "delivered": delivered,
+               "before_faults": lag if lag is not None else demand,
+               "u_plant": u_plant, "disturbance": d, "controller_states": ctrl_s[self.active]}
+        return aux, blocks, demand
+
+    def _deriv(self, t: float, x: np.ndarray):
+        aux, (plant_s, lag, obs_s, ctrl_s), demand = self._stage(t, x)
+        meas, delivered, u_plant, d = aux["meas"], aux["delivered"], aux["u_plant"], aux["disturbance"]
         parts = {f"plant.{k}": v for k, v in self.plant.derivative(t, plant_s, u_plant, d).items()}
         if lag is not None:
             parts["actuator.actuator_lag"] = self.chain.lag_derivative(demand, lag)
@@ -272,9 +284,6 @@ class Simulation:
         c = self.controllers[self.active]
         for k, v in c.derivative(t, meas, self.ref, ctrl_s[self.active], delivered).items():
             parts[f"controller.{self.active}.{k}"] = v
-        aux = {"truth": truth, "meas": meas, "est": est, "command": u_cmd, "delivered": delivered,
-               "before_faults": lag if lag is not None else demand,
-               "u_plant": u_plant, "disturbance": d, "controller_states": ctrl_s[self.active]}
         return self.layout.pack(parts, self.B), aux
 
     def _apply_due_events(self) -> None:
@@ -387,7 +396,7 @@ class Simulation:
             truth = self.plant.truth(plant_s)
             self._sample(self.t, truth)
             with np.errstate(all="ignore"):
-                _, aux = self._deriv_at_current()
+                aux = self._aux_at_current()
         sig = {k: v for k, v in aux["truth"].items() if not k.startswith("_")}
         for k, v in aux["est"].items():
             if k in aux["truth"]:
@@ -427,13 +436,15 @@ class Simulation:
         sig.update(self.plant.derived_signals(sig, self.ref))
         return sig
 
-    def _deriv_at_current(self):
+    def _aux_at_current(self) -> dict[str, Any]:
+        """The stage-1 signals at the current state (:meth:`_stage`), the held command
+        sampled first when it falls due now."""
         if self.ctrl_every is not None:
             plant_s, lag, obs_s, ctrl_s = self._split(self.x)
             meas, _ = self._measure(self.t, self.plant.truth(plant_s), obs_s)
             if self._held["u_cmd"] is None or self.k % self.ctrl_every == 0:
                 self._held["u_cmd"] = self.controllers[self.active].command(self.t, meas, self.ref, ctrl_s[self.active])
-        return self._deriv(self.t, self.x)
+        return self._stage(self.t, self.x)[0]
 
     def snapshot(self) -> dict[str, Any]:
         """Current time, state blocks and switches (copies)."""

@@ -441,9 +441,10 @@ class LiveSession:
             t, status = self.sim.t, self.status
             compare, members = self._mode()
         self.history.push(t, sig, sig_c, sig_e)
+        rows = None  # both panels chart the same run: its rows are computed once a frame
         for srv, scene, plots in zip(self.servers, self.scenes, self.plots):
             plots.set_mode(compare, members)
-            plots.push(t, sig, sig_c, sig_e)
+            rows = plots.push(t, sig, sig_c, sig_e, rows=rows)
             if not srv.get_clients():  # nobody is looking: keep the history, skip the drawing
                 scene.stale = True
                 continue

@@ -143,20 +143,40 @@ class LivePlots:
 
     # ------------------------------------------------------------ data
 
-    def push(self, t: float, sig: dict, compare: dict | None = None, ensemble: dict | None = None) -> None:
-        self.t.append(t)
+    def rows(self, sig: dict, compare: dict | None = None, ensemble: dict | None = None) -> dict:
+        """One frame's chart rows (main, compare, ensemble bands per chart, as this panel's mode
+        draws them) from batched signals; :meth:`push` takes them, and a second panel of the same
+        run and mode (the presenter view's) takes the same rows instead of computing them again."""
+        out = {"key": (tuple(c["name"] for c in self.charts), self.compare, self.members), "charts": []}
         for c in self.charts:
             fn, name = c["fn"], c["name"]
-            c["main"].append(np.asarray(fn(sig[name][:1]), dtype=float)[0])
+            main = np.asarray(fn(sig[name][:1]), dtype=float)[0]
+            cmp_ = ens = None
             if self.compare:
-                c["compare"].append(np.asarray(fn(compare[name][:1]), dtype=float)[0] if compare and name in compare
-                                    else np.zeros(c["n"]))
+                cmp_ = (np.asarray(fn(compare[name][:1]), dtype=float)[0] if compare and name in compare
+                        else np.zeros(c["n"]))
             if self.members:
-                c["ensemble"].append(percentiles(fn(ensemble[name])) if ensemble and name in ensemble
-                                     else np.zeros((3, c["n"])))
+                ens = percentiles(fn(ensemble[name])) if ensemble and name in ensemble else np.zeros((3, c["n"]))
+            out["charts"].append((main, cmp_, ens))
+        return out
+
+    def push(self, t: float, sig: dict, compare: dict | None = None, ensemble: dict | None = None,
+             rows: dict | None = None) -> dict:
+        """Append one frame (``rows`` from :meth:`rows` of a panel in the same mode, or computed
+        here); returns the rows taken."""
+        if rows is None or rows["key"] != (tuple(c["name"] for c in self.charts), self.compare, self.members):
+            rows = self.rows(sig, compare, ensemble)
+        self.t.append(t)
+        for c, (main, cmp_, ens) in zip(self.charts, rows["charts"]):
+            c["main"].append(main)
+            if self.compare:
+                c["compare"].append(cmp_)
+            if self.members:
+                c["ensemble"].append(ens)
         self.main.push(t, sig)
         if self.compare and compare:
             self.other.push(t, compare)
+        return rows
 
     def draw(self, status: str) -> None:
         if self._relayout:
