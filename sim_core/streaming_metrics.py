@@ -28,7 +28,7 @@ from typing import Sequence
 
 import numpy as np
 
-from sim_core.math.compiled import kernel
+from sim_core.math.compiled import entry, kernel
 from sim_core.metrics import evaluate, scalar_series
 
 SETTLING, MEAN, MAXIMUM, ENERGY, EFFORT, RMS, FINAL = range(7)
@@ -92,7 +92,7 @@ def metric_value(kind, acc) -> float:
     return acc[0]
 
 
-@kernel
+@entry
 def _feed_block(kinds, pars, acc, Y, T):
     """Samples ``Y`` (B, M, R) at times ``T`` (R) into ``acc`` (B, M, N_ACC)."""
     for b in range(Y.shape[0]):
@@ -101,7 +101,7 @@ def _feed_block(kinds, pars, acc, Y, T):
                 metric_sample(kinds[m], pars, acc[b], m, Y[b, m, r], T[r])
 
 
-@kernel
+@entry
 def _values(kinds, acc, out):
     for b in range(acc.shape[0]):
         for m in range(acc.shape[1]):

@@ -246,6 +246,63 @@ def test_every_bundled_plant_and_law_runs_without_writing_to_a_sealed_cache(tmp_
     assert sorted(set(after) ^ set(before)) == [] and [f for f in before if before[f] != after[f]] == []
 
 
+#: run in a process of its own on a sealed cache: every bundled scenario briefly (compiled and
+#: Python-stepped, two members, recorded, with its metrics), then the building-block kernels
+#: no lab path should have compiled on their own, then a notebook's direct kernel calls
+_DIRECT_CALLS = """
+import numpy as np
+from sim_core.catalog import entries
+from sim_core.math.compiled import KERNELS
+from sim_core.scenario import read_document
+from sim_core.simulation import Simulation
+
+runs = 0
+for e in entries():
+    doc = read_document(e.path)
+    doc["integrator"]["duration"] = 12 * doc["integrator"]["step"]
+    for compiled in (True, False):
+        sim = Simulation.from_document(doc, members=2, compiled=compiled)
+        sim.run()
+        sim.signals_now()
+        runs += sim.k > 0
+alone = sorted(k.py_func.__module__ + "." + k.__name__ for k in KERNELS if k.overloads)
+from sim_core.math import functions, quaternion
+from sim_core.observers.finite_time_disturbance import rho_scalar
+functions.sig_pair(0.3, 0.7, 1.5)
+functions.clip_scalar(2.0, 1.0)  # also the scalar kernel of a cached element-wise ufunc
+rho_scalar(0.1, -0.2, 0.5, 0.7, 1.3, 5.0, 1.0, 2.0)
+quaternion.quat_normalize_into(np.array([2.0, 0, 0, 0]), np.empty(4))
+print(runs)
+print(alone)
+"""
+
+
+def test_kernels_called_from_python_leave_a_sealed_cache_sealed(tmp_path):
+    """A notebook may call a building-block kernel straight from Python: that compiles it in
+    memory (sim_core/math/compiled.py) and writes nothing, so the cache stays sealed and the
+    next process loads it instead of moving it aside and rebuilding it. And no path of the lab
+    (every bundled scenario, compiled and Python-stepped, with its recording and metrics)
+    compiles a building block on its own, which would cost every process that compilation."""
+    from sim_core import kernel_cache
+    from sim_core.catalog import entries
+    from sim_core.kernel_cache import PARTS
+
+    home = tmp_path / "home"
+    d = home / "attitude-lab" / "kernels" / kernel_cache.cache_dir().name
+    shutil.copytree(kernel_cache.cache_dir(), d)
+    before = _file_digests(d)
+    assert _sealed_state(home) == [None] * (1 + len(PARTS))
+    out = subprocess.run([sys.executable, "-c", _DIRECT_CALLS], cwd=ROOT, env=_env(home), capture_output=True,
+                         text=True, timeout=900)
+    assert out.returncode == 0, out.stderr[-3000:]
+    runs = int(out.stdout.strip().splitlines()[-2])
+    assert runs == 2 * len(entries()), runs  # every scenario stepped, both ways
+    assert _last_list(out.stdout) == [], "building-block kernels compiled on their own by a lab path"
+    after = _file_digests(d)
+    assert sorted(set(after) ^ set(before)) == [] and [f for f in before if before[f] != after[f]] == []
+    assert _sealed_state(home) == [None] * (1 + len(PARTS))
+
+
 def test_two_loops_built_at_once_leave_the_cache_sealed(sealed_cache, tmp_path):
     """Two processes building two loops at the same moment, each under its own lock, on a core
     that is sealed already: the core still matches its manifest, and each loop its own."""

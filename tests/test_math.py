@@ -159,17 +159,9 @@ def test_skew_and_sig_and_saturation():
     np.testing.assert_allclose(sat_linear(x, 1.0, 2.0), [-1, -0.5, 0, 0.5, 1])
 
 
-def _in_memory(*kernels):
-    """The kernels compiled here, in memory: called from Python as they are, numba would write
-    their machine code into the suite's sealed kernel cache, and the next process to load it
-    would find a file written outside a build and rebuild the whole cache (2 minutes of
-    the suite; the lab's loops inline these kernels and never call them this way)."""
-    from numba import njit
-
-    return [njit(error_model="numpy")(k.py_func) for k in kernels]
-
-
 def _assert_cache_sealed():
+    """The suite's kernel cache still matches its manifest after kernels were called from
+    Python here (:mod:`sim_core.math.compiled`: building blocks compile in memory)."""
     from sim_core import kernel_cache
 
     assert kernel_cache.problem() is None, kernel_cache.problem()
@@ -180,7 +172,7 @@ def test_sig_pair_and_triple_agree_with_sig():
     with sign(0) = 0 and nan kept, over errors from 1e-12 to 1e3 of either sign."""
     from sim_core.math import functions
 
-    sig_pair, sig_triple = _in_memory(functions.sig_pair, functions.sig_triple)
+    sig_pair, sig_triple = functions.sig_pair, functions.sig_triple
     rng = np.random.default_rng(3)
     xs = np.concatenate([rng.choice([-1, 1], 200) * 10 ** rng.uniform(-12, 3, 200), [0.0, -0.0]])
     a, b, c = 0.538, 1.4615, 0.7
@@ -200,7 +192,7 @@ def test_square_root_power_and_mirrored_pair_agree_with_sig():
     kept, over errors from 1e-12 to 1e3 of either sign."""
     from sim_core.math import functions
 
-    sig_mirror, sig_pair, sig_triple = _in_memory(functions.sig_mirror, functions.sig_pair, functions.sig_triple)
+    sig_mirror, sig_pair, sig_triple = functions.sig_mirror, functions.sig_pair, functions.sig_triple
     rng = np.random.default_rng(4)
     xs = np.concatenate([rng.choice([-1, 1], 200) * 10 ** rng.uniform(-12, 3, 200), [0.0, -0.0]])
     a = 0.7 / 1.3  # seed-001's α1 for α = 0.7

@@ -42,7 +42,7 @@ from sim_core.controllers.quaternion_pd import quaternion_pd_into
 from sim_core.controllers.quaternion_pid import quaternion_pid_into
 from sim_core.controllers.tayebi_standin import abdessameud_tayebi_into
 from sim_core.disturbances.time_functions import disturbance_into
-from sim_core.math.compiled import kernel
+from sim_core.math.compiled import entry, kernel
 from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
 from sim_core.loops import Segment
 from sim_core.loops.rk4_steps import faults_on_into, record_into, stage_state_into, step_end
@@ -210,7 +210,7 @@ def _derivative(xs, dx, u, t, cmd, b, cfg, P, W):
                          dx[c_at[0]:c_at[0] + 3], dx[c_at[1]:c_at[1] + 2], dx[c_at[2]:c_at[2] + 2], S, qe)
 
 
-@kernel
+@entry
 def fault_tolerant_spacecraft_segment(x, n, k0, ctrl_every, law, c_at, n_D, gains, q_ref, w_ref, A, lim, D, n_ch, J,
                                       J_inv, f_kind, f_on, f_onset, f_end, f_mask, f_value, d_kind, d_par, d_time, h,
                                       limit, frozen, u_held, rec_every, rec_x, rec_u, rec_c, rec_d, div_step,

@@ -34,7 +34,7 @@ from sim_core.controllers.adt_standin import adt_into
 from sim_core.controllers.dual_quaternion_fault_tolerant import dff_into
 from sim_core.controllers.pose_pd import pose_pd_into
 from sim_core.disturbances.time_functions import disturbance_into
-from sim_core.math.compiled import kernel
+from sim_core.math.compiled import entry, kernel
 from sim_core.plants.relative_pose import relative_pose_derivative_into
 from sim_core.loops import Segment
 from sim_core.loops.rk4_steps import faults_on_into, record_into, stage_state_into, step_end
@@ -170,7 +170,7 @@ def _derivative(xs, dx, u, t, cmd, b, cfg, P, Wk):
                                            orb[2], orb[3], J, Ji, dx[0:4], dx[4:7], dx[7:10], dx[10:13], F, T, C)
 
 
-@kernel
+@entry
 def relative_pose_segment(x, n, k0, ctrl_every, law, c_at, gains, q_ref, p_ref, orbit, A, lim, D, n_ch, J, J_inv,
                           f_kind, f_on, f_onset, f_end, f_mask, f_value, d_kind, d_par, d_time, h, limit, frozen,
                           u_held, rec_every, rec_x, rec_u, rec_c, rec_d, div_step, div_col):

@@ -33,7 +33,7 @@ import numpy as np
 
 from sim_core.controllers.mrp_feedback import mrp_feedback_into
 from sim_core.controllers.quaternion_pd import quaternion_pd_into
-from sim_core.math.compiled import kernel
+from sim_core.math.compiled import entry, kernel
 from sim_core.math.functions import clip_scalar
 from sim_core.math.quaternion import quat_angle_of, quat_error_into, quat_normalize_into
 from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
@@ -263,7 +263,7 @@ def _reduce(row, off, m, mode, comp) -> float:
     return y if mode == 1 else np.sqrt(y)
 
 
-@kernel
+@entry
 def rigid_spacecraft_segment(x, n, k0, ctrl_every, law, gains, q_ref, w_ref, A, lim, D, n_ch, J, J_inv, h,
                              limit, frozen, u_held, rec_every, rec_x, rec_u, div_step, div_col, m_every, kinds,
                              pars, m_sig, m_mode, m_comp, acc):

@@ -37,7 +37,7 @@ from sim_core.controllers.consensus_pd import consensus_pd_into
 from sim_core.controllers.distributed_sync import distributed_sync_into
 from sim_core.controllers.tayebi_standin import abdessameud_tayebi_into
 from sim_core.disturbances.time_functions import disturbance_into
-from sim_core.math.compiled import kernel
+from sim_core.math.compiled import entry, kernel
 from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
 from sim_core.loops import Segment
 from sim_core.loops.rk4_steps import faults_on_into, record_into, stage_state_into, step_end
@@ -187,7 +187,7 @@ def _derivative(xs, dx, u, t, cmd, b, cfg, P, W):
         rigid_body_derivative_into(q[j], w[j], tau, zero3, J[j], Ji[j], dq[j], dw[j])
 
 
-@kernel
+@entry
 def spacecraft_formation_segment(x, n, k0, ctrl_every, law, flags, c_at, gains, q_ref, w_ref, adj, b_ref, A, lim, D,
                                  n_ch, J, J_inv, f_kind, f_on, f_onset, f_end, f_mask, f_value, d_kind, d_par, d_time,
                                  h, limit, frozen, u_held, rec_every, rec_x, rec_u, rec_c, rec_d, div_step, div_col):

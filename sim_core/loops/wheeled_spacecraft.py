@@ -38,7 +38,7 @@ from sim_core.controllers.mrp_feedback import mrp_feedback_into
 from sim_core.controllers.quaternion_pd import quaternion_pd_into
 from sim_core.controllers.ref23_standin import ref23_standin_into
 from sim_core.disturbances.time_functions import disturbance_into
-from sim_core.math.compiled import kernel
+from sim_core.math.compiled import entry, kernel
 from sim_core.math.functions import clip_scalar, matvec_into
 from sim_core.math.quaternion import quat_error_into, quat_normalize_into
 from sim_core.observers.finite_time_velocity import injection_into, observer_derivative_into
@@ -320,7 +320,7 @@ def _stage(X, K, t, cmd, nu, us, w_c, inj_c, qm, cfg, P, S):
     _derivative(X, K, qm, us, t, cfg, P, S)
 
 
-@kernel
+@entry
 def wheeled_spacecraft_segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w_ref, obs, obs_on, obs_gains, o_lag,
                                o_obs, noise_model, beta, noise_u, noise_idx, A, lim, D, n_ch, T, G, Jw, friction, J,
                                J_inv, d_kind, d_par, d_time, h, limit, frozen, u_held, rec_every, rec_x, rec_u, rec_q,

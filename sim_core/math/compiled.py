@@ -7,11 +7,26 @@ compiled closed loop (:mod:`sim_core.compiled_loop`) calls the same kernel direc
 the Python-stepped and the compiled runs share every line of math.
 
 ``error_model="numpy"``: a division by zero gives inf/nan (caught by the divergence
-check) instead of raising. ``inline="always"``: kernels are inlined into their callers (a
-call boundary with a dozen array arguments costs ten times the math). ``cache=True``: the
-machine code is kept on disk, so a new process loads it instead of compiling; where, and
-how concurrent processes share it safely, is :mod:`sim_core.kernel_cache` (which every
-import of ``sim_core`` goes through before this module is loaded).
+check) instead of raising.
+
+Two decorators, by who calls the function:
+
+- :data:`kernel`, a building block (a law, a plant derivative, a quaternion product):
+  ``inline="always"``, so it is inlined into its callers (a call boundary with a dozen array
+  arguments costs ten times the math); never written to disk on its own. The lab only ever
+  reaches it inlined, in a compiled loop, a generalized ufunc or another kernel, and those
+  are cached. Called straight from Python (a test, a notebook), it compiles in memory for
+  that process: were it cached, that call would write a file into a sealed kernel cache, and
+  the next process would find the cache changed and rebuild all of it (about 3 minutes).
+- :data:`entry`, what Python calls (a loop's segment, the metric stream's block update):
+  ``cache=True``, so the machine code is kept on disk and a new process loads it instead
+  of compiling. Each is compiled once, with the one signature the lab calls, in a build
+  under the kernel cache's lock; where the cache is, and how concurrent processes share it
+  safely, is :mod:`sim_core.kernel_cache` (which every import of ``sim_core`` goes through
+  before this module is loaded).
+
+The generalized ufuncs and element-wise ufuncs made from kernels (:func:`gufunc`,
+:func:`elementwise`) are cached too: they are compiled at import, in the core's build.
 """
 
 from __future__ import annotations
@@ -21,7 +36,20 @@ from typing import Callable
 
 from numba import guvectorize, njit, vectorize
 
-kernel: Callable = njit(cache=True, error_model="numpy", nogil=True, inline="always")
+#: every building-block kernel, for the check that no path of the lab compiles one on its own
+KERNELS: list = []
+_inlined: Callable = njit(cache=False, error_model="numpy", nogil=True, inline="always")
+
+
+def kernel(func: Callable) -> Callable:
+    """A building-block kernel: inlined into its callers, never cached on its own."""
+    d = _inlined(func)
+    KERNELS.append(d)
+    return d
+
+
+#: a kernel that Python calls: compiled on its own and kept in the kernel cache
+entry: Callable = njit(cache=True, error_model="numpy", nogil=True)
 
 
 def gufunc(layout: str) -> Callable:
