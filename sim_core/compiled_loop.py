@@ -1,8 +1,8 @@
 """Which compiled closed loop runs a scenario, and the hand-over between it and Python.
 
-:class:`~sim_core.simulation.Simulation` asks :func:`not_covered` before every segment (a
-live switch can move a run in or out of what is compiled) and hands covered segments to
-:func:`advance`. Each loop is a module of :mod:`sim_core.loops`; a plant kind may have
+:class:`~sim_core.simulation.Simulation` asks :func:`coverage` whenever its switch state
+changed (a live switch can move a run in or out of what is compiled) and hands covered
+segments to :func:`advance`. Each loop is a module of :mod:`sim_core.loops`; a plant kind may have
 several (e.g. the rigid spacecraft without and with wheels), tried in order: the first that
 covers the run's current composition runs it. A composition none of them covers runs the
 Python-stepped loop, through the same kernels, and :func:`not_covered` says why.
@@ -35,23 +35,33 @@ for _m in (rigid_spacecraft, wheeled_spacecraft, fault_tolerant_spacecraft, quad
     LOOPS[_m.PLANT] = LOOPS.get(_m.PLANT, ()) + (_m,)
 
 
+def coverage(sim: "Simulation") -> tuple[ModuleType | None, str | None]:
+    """The first loop that covers ``sim`` in its current switch state, and why none does:
+    ``(loop, None)`` or ``(None, reason)``. The reason joins its plant kind's loops' reasons,
+    leaving out "plant ..." (a plant variant a loop does not integrate) when another loop
+    gives a reason within its own plant variant."""
+    loops = LOOPS.get(sim.plant.kind, ())
+    if not loops:
+        return None, f"plant {sim.plant.kind}"
+    reasons = []
+    for m in loops:
+        why = m.not_covered(sim)
+        if why is None:
+            return m, None
+        reasons.append(why)
+    inside = [r for r in reasons if not r.startswith("plant ")]
+    return None, "; ".join(dict.fromkeys(inside or reasons))
+
+
 def loop_for(sim: "Simulation") -> ModuleType | None:
     """The first loop that covers ``sim`` in its current switch state (None: none does)."""
-    return next((m for m in LOOPS.get(sim.plant.kind, ()) if m.not_covered(sim) is None), None)
+    return coverage(sim)[0]
 
 
 def not_covered(sim: "Simulation") -> str | None:
-    """Why ``sim`` in its current switch state cannot run compiled (None: it can): the
-    reasons of its plant kind's loops, leaving out "plant ..." (a plant variant a loop does
-    not integrate) when another loop gives a reason within its own plant variant."""
-    loops = LOOPS.get(sim.plant.kind, ())
-    if not loops:
-        return f"plant {sim.plant.kind}"
-    reasons = [m.not_covered(sim) for m in loops]
-    if None in reasons:
-        return None
-    inside = [r for r in reasons if not r.startswith("plant ")]
-    return "; ".join(dict.fromkeys(inside or reasons))
+    """Why ``sim`` in its current switch state cannot run compiled (None: it can; see
+    :func:`coverage`)."""
+    return coverage(sim)[1]
 
 
 def part_name(loop: ModuleType) -> str:
@@ -92,24 +102,24 @@ def ready_part(part: str) -> None:
     ready(next(m for ms in LOOPS.values() for m in ms if part_name(m) == part))
 
 
-def advance(sim: "Simulation", n: int, record: bool) -> Segment:
-    """Run ``n`` covered steps of ``sim``; with ``record``, the segment carries the recording
-    steps and their stage-1 signals. ``sim`` is read, never written: the caller applies it."""
-    return ready(loop_for(sim)).advance(sim, n, record)
+def advance(loop: ModuleType, sim: "Simulation", n: int, record: bool) -> Segment:
+    """Run ``n`` steps of ``sim`` in ``loop`` (which covers it: :func:`coverage`); with
+    ``record``, the segment carries the recording steps and their stage-1 signals. ``sim`` is
+    read, never written: the caller applies it."""
+    return ready(loop).advance(sim, n, record)
 
 
-def metrics_in_loop(sim: "Simulation", stream) -> bool:
-    """Whether the loop that runs ``sim`` takes every metric's samples itself (a loop module's
+def metrics_in_loop(loop: ModuleType, sim: "Simulation", stream) -> bool:
+    """Whether ``loop``, running ``sim``, takes every metric's samples itself (a loop module's
     optional ``metrics_in_loop``; otherwise the run feeds its recorded blocks to ``stream``)."""
-    loop = loop_for(sim)
     hook = getattr(loop, "metrics_in_loop", None)
     return bool(hook is not None and hook(sim, stream))
 
 
-def advance_with_metrics(sim: "Simulation", n: int, keep_every: int, stream) -> Segment:
-    """Run ``n`` covered steps, sampling the metrics into ``stream`` in the loop and keeping
-    every ``keep_every``-th step's stage-1 signals."""
-    return ready(loop_for(sim)).advance_with_metrics(sim, n, keep_every, stream)
+def advance_with_metrics(loop: ModuleType, sim: "Simulation", n: int, keep_every: int, stream) -> Segment:
+    """Run ``n`` steps of ``sim`` in ``loop``, sampling the metrics into ``stream`` in the loop
+    and keeping every ``keep_every``-th step's stage-1 signals."""
+    return ready(loop).advance_with_metrics(sim, n, keep_every, stream)
 
 
 def warm(plants: list[str] | None = None, first: tuple[str, ...] = ()) -> None:

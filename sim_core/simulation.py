@@ -153,6 +153,11 @@ class Simulation:
                 group = ("controller", name)
             self._groups.append((group, rest, sl, self.layout.blocks[k]))
         self._switches: dict[str, Switch] | None = None  # built on first use (switch_table)
+        #: the switch state's version: each switch change (and a reset) makes a new one, so what
+        #: derives from the switch state alone (which loop covers it, a loop's packed inputs) is
+        #: worked out once per version. Switches change through set_switch only.
+        self.switch_epoch = 0
+        self._covered: tuple = (-1, None, None)
         self.limit = sc.divergence_limit
         self.timed_events = sorted(((e.t, e.path, e.value) for e in sc.events), key=lambda e: e[0])
 
@@ -198,6 +203,7 @@ class Simulation:
         self.x = self.layout.pack(parts, B)
         self.status = [MemberStatus() for _ in range(B)]
         self.frozen = np.zeros(B, dtype=bool)
+        self.switch_epoch += 1
 
     def layout_plant(self, x: np.ndarray) -> dict[str, np.ndarray]:
         s = self.layout.unpack(x)
@@ -309,7 +315,15 @@ class Simulation:
         """Whether the loop that runs the next segment samples the metrics itself (after the
         events due now, which may hand the run to another loop)."""
         self._apply_due_events()
-        return compiled_loop.metrics_in_loop(self, stream)
+        loop = self._coverage()[0]
+        return loop is not None and compiled_loop.metrics_in_loop(loop, self, stream)
+
+    def _coverage(self):
+        """The compiled loop that covers the current switch state, or why none does
+        (:func:`compiled_loop.coverage`), worked out again only once a switch changed."""
+        if self._covered[0] != self.switch_epoch:
+            self._covered = (self.switch_epoch, *compiled_loop.coverage(self))
+        return self._covered[1:]
 
     def _compiled_segment(self, limit: int) -> int:
         """How many of the next ``limit`` steps may run compiled now (0: step in Python)."""
@@ -319,7 +333,7 @@ class Simulation:
         if self.frozen.all():
             return 0
         self._apply_due_events()
-        why = compiled_loop.not_covered(self)
+        why = self._coverage()[1]
         if why is not None:
             self.python_reason = why
             return 0
@@ -381,7 +395,7 @@ class Simulation:
         while self.k < end:
             m = self._compiled_segment(end - self.k)
             if m > 0:
-                self._apply(compiled_loop.advance(self, m, record=False))
+                self._apply(compiled_loop.advance(self._coverage()[0], self, m, record=False))
             else:
                 self._step_once()
 
@@ -492,6 +506,7 @@ class Simulation:
     def set_switch(self, path: str, value: Any) -> None:
         """Change a switch now; recorded as an event ``(t, path, value)``."""
         sw = self.switch_table().get(path)
+        self.switch_epoch += 1  # before the change: one that fails half-way may have applied part of it
         try:
             if sw is None:
                 raise KeyError(_unknown_switch(self, path, self.switch_table()))
@@ -545,9 +560,10 @@ class Simulation:
                     keep_every if (can := self._metrics_in_loop(stream)) else every)))) > 0:
                 in_loop = can
                 if in_loop:
-                    steps, rec_aux = self._apply(compiled_loop.advance_with_metrics(self, m, keep_every, stream))
+                    steps, rec_aux = self._apply(compiled_loop.advance_with_metrics(self._coverage()[0], self, m,
+                                                                                    keep_every, stream))
                 else:
-                    steps, rec_aux = self._apply(compiled_loop.advance(self, m, record=True))
+                    steps, rec_aux = self._apply(compiled_loop.advance(self._coverage()[0], self, m, record=True))
                 sig = None
                 if len(steps):
                     with np.errstate(all="ignore"):

@@ -180,6 +180,34 @@ def test_live_stepping_in_segments_matches(scenario_doc):
         np.testing.assert_allclose(a[k], b[k], rtol=0, atol=TOL, err_msg=k)
 
 
+def test_switches_flipped_between_frames_reach_the_compiled_loop(scenario_doc):
+    """A live session steps three steps a frame; the loop packs its switch-dependent inputs
+    once per switch state (sim_core/loops/switch_state_inputs.py). Gains, the observer, the
+    disturbance and the law flipped between frames must reach the next frame's steps: the
+    compiled run stays with the Python-stepped one, and each change moved the run."""
+    doc = apply_overrides(scenario_doc("hu2017/case_c"), {"integrator.duration": 5.0})
+    changes = {30: ("controller.k2", 8.0), 60: ("observer", False), 90: ("disturbance.enabled", False),
+               120: ("controller", "pd_like"), 150: ("controller_options.pd_like.kp", 2.0)}
+
+    def run(flips, compiled=True):
+        sim = Simulation.from_document(doc, compiled=compiled)
+        trace = []
+        for frame in range(180):
+            if frame in flips:
+                sim.set_switch(*flips[frame])
+            sim.step(3)
+            trace.append(sim.x.copy())
+        assert sim.python_reason is None or not compiled, sim.python_reason  # every step compiled
+        return np.stack(trace)
+
+    fast = run(changes)
+    np.testing.assert_allclose(fast, run(changes, compiled=False), rtol=0, atol=TOL)
+    for frame in changes:  # each flip took effect in its frame: the run without it parts there
+        without = run({f: c for f, c in changes.items() if f != frame})
+        moved = np.abs(fast - without).max(axis=(1, 2))
+        assert moved[frame - 1] == 0 and moved[frame:].max() > 1e-9, (frame, changes[frame])
+
+
 @pytest.mark.parametrize("override, reason", [
     ({"sensors": {"rate_gyro": {"noise_std": 0.001}}}, "a rate gyro"),
     ({"integrator.method": "solve_ivp"}, "integrator solve_ivp"),

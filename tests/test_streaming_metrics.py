@@ -76,7 +76,8 @@ def peer(scenario_doc):
 def test_compiled_loop_samples_every_metric_itself_and_agrees_with_python(peer):
     fast = Simulation.from_document(peer, members=6, seed=2)
     stream = MetricStream(fast.scenario.metrics, 0.0, fast.n_steps * fast.h)
-    assert compiled_loop.not_covered(fast) is None and compiled_loop.metrics_in_loop(fast, stream)
+    loop, why = compiled_loop.coverage(fast)
+    assert why is None and compiled_loop.metrics_in_loop(loop, fast, stream)
     a = fast.run()
     b = Simulation.from_document(peer, members=6, seed=2, compiled=False).run()
     assert a.info["compiled"] and not b.info["compiled"] and b.info["not_compiled"] == "compiled=False"

@@ -49,7 +49,18 @@ FRAME_SIGNALS = ("q", "omega", "wheel_speed", "euler", "p", "v", "torque", "forc
 
 def _finite_list(a) -> Any:
     a = np.asarray(a, dtype=float)
+    if np.isfinite(a).all():  # nearly always: ten signals a frame, thirty frames a second
+        return a.tolist()
     return np.where(np.isfinite(a), a, 0.0).tolist()
+
+
+def _finite_lists(sig: dict, names: list[str]) -> dict[str, Any]:
+    """Member 0's ``sig[k]`` as lists for each name, non-finite values as 0 (one finiteness
+    test for all of them: a frame's ten signals are a few numbers each)."""
+    rows = [np.asarray(sig[k][0], dtype=float) for k in names]
+    if rows and np.isfinite(np.concatenate([r.ravel() for r in rows])).all():
+        return {k: r.tolist() for k, r in zip(names, rows)}
+    return {k: _finite_list(r) for k, r in zip(names, rows)}
 
 
 def _step_of(t: float, h: float) -> int:
@@ -96,6 +107,8 @@ class LiveSession:
         self.compare: Follower | None = None
         self.ensemble: Follower | None = None
         self.history = SessionHistory(self.view.charts(self.sim), self.view.frame_signals)
+        #: the signals the frames, the charts and the history use (:meth:`signals`)
+        self._used = set(self.view.frame_signals) | {name for _, name, _ in self.view.charts(self.sim)}
         self._restart_timeline()
 
     def _restart_timeline(self) -> None:
@@ -355,10 +368,13 @@ class LiveSession:
     def signals(self) -> tuple[dict, dict | None, dict | None]:
         """The signals now of the main run, the comparison and the ensemble (None when off)."""
         with self.lock:
-            sig = self.sim.signals_now()
+            # what the frames, the charts and the history use: the Euler-321 angles no view
+            # draws are left out (Simulation.signals_now's ``only``)
+            used = self._used
+            sig = self.sim.signals_now(only=used)
             with np.errstate(all="ignore"):
-                sig_c = None if self.compare is None else self.compare.sim.signals_now()
-                sig_e = None if self.ensemble is None else self.ensemble.sim.signals_now()
+                sig_c = None if self.compare is None else self.compare.sim.signals_now(only=used)
+                sig_e = None if self.ensemble is None else self.ensemble.sim.signals_now(only=used)
         return sig, sig_c, sig_e
 
     def timeline(self) -> list[dict]:
@@ -386,8 +402,8 @@ class LiveSession:
             "diverged": None if m.status != "diverged" else {"signal": m.signal, "time": m.time},
             "events": self.timeline(),
             "errors": list(self.errors),
-            "switches": self.sim.switches(),
-            "signals": {k: _finite_list(sig[k][0]) for k in names},
+            "switches": self._switch_values(),
+            "signals": _finite_lists(sig, names),
             "clients": self.clients(),
         }
         scene = (getattr(self, "scenes", None) or [None])[0]
@@ -416,6 +432,14 @@ class LiveSession:
                 "cloud": scene.cloud_members if scene is not None and scene.cloud_nodes else 0,
             }
         return out
+
+    def _switch_values(self) -> dict:
+        """The main run's switches now (:meth:`Simulation.switches`), read again only once a
+        switch changed (its ``switch_epoch``)."""
+        cached = getattr(self, "_switches_at", None)
+        if cached is None or cached[0] is not self.sim or cached[1] != self.sim.switch_epoch:
+            cached = self._switches_at = (self.sim, self.sim.switch_epoch, self.sim.switches())
+        return cached[2]
 
     def switch_table(self) -> list[dict]:
         """Every switch of the main run as its component declares it (path, kind, group,

@@ -46,6 +46,7 @@ from sim_core.observers.ref23_standin import ref23_observer_derivative_into, ref
 from sim_core.plants.rigid_spacecraft import wheel_momentum_into, wheeled_body_derivative_into
 from sim_core.loops import Segment
 from sim_core.loops.divergence import first_out_of_range
+from sim_core.loops.switch_state_inputs import per_switch_state
 from sim_core.sensors.attitude_noise import attitude_noise_into
 
 if TYPE_CHECKING:
@@ -129,9 +130,12 @@ def _noise_draws(sim: "Simulation", n: int) -> tuple[np.ndarray, np.ndarray, dic
     return np.ascontiguousarray(np.stack(draws)), idx, {"noise_q": draws[-1]}, {"q": last}
 
 
-def advance(sim: "Simulation", n: int, record: bool) -> Segment:
-    """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
-    indices and their stage-1 signals (:func:`recorded_aux`)."""
+@per_switch_state
+def _inputs(sim: "Simulation") -> tuple[tuple, tuple]:
+    """The kernel's arguments that derive from the switch state alone, in its order and its
+    types (:func:`_segment`): those before the noise draws, and those after them."""
+    f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    i64 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
     B = sim.B
     plant, chain, obs = sim.plant, sim.chain, sim.observer
     law = sim.controllers[sim.active]
@@ -148,8 +152,21 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     obs_gains = obs.kernel_gains if obs is not None else np.zeros((B, 1))
     noise = sim.att_noise
     noise_model = 0 if noise is None or not noise.enabled or noise.beta == 0.0 else (2 if noise.model == "rotation" else 1)
-    noise_u, noise_idx, held_noise, counters = _noise_draws(sim, n)
     d_kind, d_par, d_time = sim.disturbance.kernel_terms()
+    before = (int(sim.ctrl_every or 0), int(LAWS[law.kind]), int(law_h), f(gains), f(sim.ref["q"]), f(sim.ref["omega"]),
+              int(obs_kind), int(sim.observer_on), f(obs_gains), int(o_lag), int(o_obs), int(noise_model),
+              float(noise.beta if noise else 0.0))
+    after = (f(A), f(lim), f(D), int(n_ch), float(chain.T), f(plant.G), f(plant.Jw), f(plant.friction_params),
+             f(plant.J), f(plant.J_inv), i64(d_kind), f(d_par), f(d_time), float(sim.h), float(sim.limit))
+    return before, after
+
+
+def advance(sim: "Simulation", n: int, record: bool) -> Segment:
+    """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
+    indices and their stage-1 signals (:func:`recorded_aux`)."""
+    B = sim.B
+    before, after = _inputs(sim)
+    noise_u, noise_idx, held_noise, counters = _noise_draws(sim, n)
     held = sim._held["u_cmd"]
     u_held = np.zeros((B, 3)) if held is None else np.array(held, dtype=float, order="C")
     rec_steps = np.arange(sim.k, sim.k + n)
@@ -164,13 +181,9 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     div_col = np.zeros(B, dtype=np.int64)
     x = np.array(sim.x, order="C")  # a new array, as a Python step makes: callers may hold views of the old
     frozen = sim.frozen.copy()
-    _segment(
-        x, n, sim.k, sim.ctrl_every or 0, LAWS[law.kind], law_h, gains, sim.ref["q"], sim.ref["omega"],
-        obs_kind, int(sim.observer_on), obs_gains, o_lag, o_obs, noise_model, float(noise.beta if noise else 0.0),
-        noise_u, noise_idx, A, lim, D, n_ch, float(chain.T), plant.G, plant.Jw, plant.friction_params,
-        plant.J, plant.J_inv, d_kind, d_par, d_time, sim.h, float(sim.limit), frozen, u_held,
-        sim.record_every if record else 0, rec_x, rec_u, rec_q, rec_d, div_step, div_col,
-    )
+    wheeled_spacecraft_segment(x, int(n), int(sim.k), *before, np.ascontiguousarray(noise_u, dtype=np.float64),
+                               np.ascontiguousarray(noise_idx, dtype=np.int64), *after, frozen, u_held,
+                               int(sim.record_every if record else 0), rec_x, rec_u, rec_q, rec_d, div_step, div_col)
     # as Python: a member diverges at t + h of the step that starts at t = k h
     diverged = [(int(b), int(div_col[b]), float(div_step[b]) * sim.h + sim.h) for b in np.flatnonzero(div_step >= 0)]
     return Segment(n, x, frozen, {"u_cmd": u_held, **held_noise}, diverged,
@@ -205,7 +218,9 @@ def _segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w_ref, obs, obs_on,
     """Call :func:`wheeled_spacecraft_segment` with its one signature: C-contiguous float64
     arrays (``x``, ``u_held`` and the recordings are written in place and made so by the
     caller), boolean ``frozen``, int64 index arrays, Python ints and floats (see
-    :func:`sim_core.loops.rigid_spacecraft._segment` for why one signature)."""
+    :func:`sim_core.loops.rigid_spacecraft._segment` for why one signature). :func:`advance`
+    calls the kernel with the same types, its switch-state inputs converted once
+    (:func:`_inputs`)."""
     f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
     i64 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
     wheeled_spacecraft_segment(
