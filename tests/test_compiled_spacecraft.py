@@ -208,6 +208,31 @@ def test_switches_flipped_between_frames_reach_the_compiled_loop(scenario_doc):
         assert moved[frame - 1] == 0 and moved[frame:].max() > 1e-9, (frame, changes[frame])
 
 
+def test_noise_switched_on_mid_period_holds_the_draw_of_its_period(scenario_doc):
+    """While the attitude sensor is off, the compiled loop draws only the held value a segment
+    leaves (sim_core/loops/wheeled_spacecraft.py, _noise_draws). Switched on in the middle of
+    a 0.1 s sample period (t = 1.23 s), the run must use the draw of that period, as the
+    Python-stepped loop (which draws every period) does; and the noise moved the run."""
+    doc = apply_overrides(scenario_doc("demos/spacecraft_slew"), {"integrator.duration": 3.0})
+    assert doc["sensors"]["attitude_noise"]["enabled"] is False and doc["sensors"]["attitude_noise"]["period"] == 0.1
+
+    def run(compiled, on_at=41):
+        sim = Simulation.from_document(doc, compiled=compiled)
+        trace = []
+        for frame in range(80):
+            if frame == on_at:
+                sim.set_switch("sensors.attitude_noise.enabled", True)
+            sim.step(3)
+            trace.append(sim.signals_now()["q_measured"].copy())
+        assert sim.python_reason is None or not compiled, sim.python_reason
+        return np.stack(trace)
+
+    fast = run(True)
+    np.testing.assert_allclose(fast, run(False), rtol=0, atol=TOL)
+    quiet = run(True, on_at=None)
+    assert np.abs(fast[41] - quiet[41]).max() > 1e-5 and np.abs(fast[40] - quiet[40]).max() == 0
+
+
 @pytest.mark.parametrize("override, reason", [
     ({"sensors": {"rate_gyro": {"noise_std": 0.001}}}, "a rate gyro"),
     ({"integrator.method": "solve_ivp"}, "integrator solve_ivp"),

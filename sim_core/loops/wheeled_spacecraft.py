@@ -104,11 +104,14 @@ def _blocks(sim: "Simulation") -> list[str]:
     return names
 
 
-def _noise_draws(sim: "Simulation", n: int) -> tuple[np.ndarray, np.ndarray, dict, dict]:
+def _noise_draws(sim: "Simulation", n: int, used: bool = True) -> tuple[np.ndarray, np.ndarray, dict, dict]:
     """The attitude sensor's uniforms for steps ``sim.k .. sim.k + n - 1``, drawn as
     ``Simulation._sample`` draws them (same counters, same calls), the index of each step's
     draw (0: the one held before the segment), and the held draw and counter after it (for
-    the segment's ``held`` and ``counters``)."""
+    the segment's ``held`` and ``counters``). Not ``used`` (a sensor switched off: the kernel
+    reads no draw), only the held draw after the segment is drawn: a draw is a function of
+    its counter (:mod:`sim_core.sensors.random_streams`), so the sensor switched on later
+    holds what the Python loop's draws would have left."""
     sensor = sim.att_noise
     B = sim.B
     if sensor is None:
@@ -119,6 +122,11 @@ def _noise_draws(sim: "Simulation", n: int) -> tuple[np.ndarray, np.ndarray, dic
     else:
         counters = np.floor(k * sim.h / sensor.period + 1e-9).astype(np.int64)
     held = sim._held["noise_q"]
+    if not used:
+        last = int(counters[-1])
+        if last != sim._noise_counter["q"]:
+            held = sensor.sample(sim.seed, sim.member_ids, last, (B, 4))
+        return np.zeros((1, B, 4)), np.zeros(n, dtype=np.int64), {"noise_q": held}, {"q": last}
     draws = [np.zeros((B, 4)) if held is None else held]
     idx = np.empty(n, dtype=np.int64)
     last = sim._noise_counter["q"]
@@ -166,7 +174,7 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     indices and their stage-1 signals (:func:`recorded_aux`)."""
     B = sim.B
     before, after = _inputs(sim)
-    noise_u, noise_idx, held_noise, counters = _noise_draws(sim, n)
+    noise_u, noise_idx, held_noise, counters = _noise_draws(sim, n, used=before[11] > 0)
     held = sim._held["u_cmd"]
     u_held = np.zeros((B, 3)) if held is None else np.array(held, dtype=float, order="C")
     rec_steps = np.arange(sim.k, sim.k + n)
