@@ -2,10 +2,10 @@
 
 :class:`~sim_core.simulation.Simulation` asks :func:`coverage` whenever its switch state
 changed (a live switch can move a run in or out of what is compiled) and hands covered
-segments to :func:`advance`. Each loop is a module of :mod:`sim_core.loops`; a plant kind may have
-several (e.g. the rigid spacecraft without and with wheels), tried in order: the first that
-covers the run's current composition runs it. A composition none of them covers runs the
-Python-stepped loop, through the same kernels, and :func:`not_covered` says why.
+segments to :func:`advance`. Each loop is a module of :mod:`sim_core.loops`; a plant kind
+may have several (e.g. the rigid spacecraft without and with wheels), tried in order: the
+first that covers the run's current composition runs it. A composition none of them covers
+runs the Python-stepped loop, through the same kernels, and :func:`not_covered` says why.
 """
 
 from __future__ import annotations

@@ -318,7 +318,7 @@ class Simulation:
         loop = self._coverage()[0]
         return loop is not None and compiled_loop.metrics_in_loop(loop, self, stream)
 
-    def _coverage(self):
+    def _coverage(self) -> tuple[Any, str | None]:
         """The compiled loop that covers the current switch state, or why none does
         (:func:`compiled_loop.coverage`), worked out again only once a switch changed."""
         if self._covered[0] != self.switch_epoch:

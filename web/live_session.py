@@ -49,8 +49,6 @@ FRAME_SIGNALS = ("q", "omega", "wheel_speed", "euler", "p", "v", "torque", "forc
 
 def _finite_list(a) -> Any:
     a = np.asarray(a, dtype=float)
-    if np.isfinite(a).all():  # nearly always: ten signals a frame, thirty frames a second
-        return a.tolist()
     return np.where(np.isfinite(a), a, 0.0).tolist()
 
 
@@ -412,7 +410,7 @@ class LiveSession:
             out["compare"] = {
                 "controller": self.compare.controller, "gains": self.compare.gains,
                 "status": cm.status, "step": self.compare.sim.k, "catching_up": not self._level(self.compare),
-                "signals": {k: _finite_list(sig_c[k][0]) for k in names if k in sig_c},
+                "signals": _finite_lists(sig_c, [k for k in names if k in sig_c]),
                 # the ghost's node in the control view's Viser scene, once drawn there
                 "ghost": scene.GHOST_NODE if scene is not None and scene.ghost is not None and scene.ghost.visible
                 else None,

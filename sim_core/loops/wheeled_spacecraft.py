@@ -139,11 +139,9 @@ def _noise_draws(sim: "Simulation", n: int, used: bool = True) -> tuple[np.ndarr
 
 
 @per_switch_state
-def _inputs(sim: "Simulation") -> tuple[tuple, tuple]:
-    """The kernel's arguments that derive from the switch state alone, in its order and its
-    types (:func:`_segment`): those before the noise draws, and those after them."""
-    f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
-    i64 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
+def _inputs(sim: "Simulation") -> tuple[tuple[tuple, tuple], bool]:
+    """The kernel's inputs that derive from the switch state alone (:func:`_pack`), and
+    whether the attitude sensor's draws are used."""
     B = sim.B
     plant, chain, obs = sim.plant, sim.chain, sim.observer
     law = sim.controllers[sim.active]
@@ -159,22 +157,22 @@ def _inputs(sim: "Simulation") -> tuple[tuple, tuple]:
     obs_kind = OBSERVERS[obs.kind][0] if obs is not None else 0
     obs_gains = obs.kernel_gains if obs is not None else np.zeros((B, 1))
     noise = sim.att_noise
-    noise_model = 0 if noise is None or not noise.enabled or noise.beta == 0.0 else (2 if noise.model == "rotation" else 1)
+    noise_on = noise is not None and noise.enabled and noise.beta != 0.0
+    noise_model = (2 if noise.model == "rotation" else 1) if noise_on else 0
     d_kind, d_par, d_time = sim.disturbance.kernel_terms()
-    before = (int(sim.ctrl_every or 0), int(LAWS[law.kind]), int(law_h), f(gains), f(sim.ref["q"]), f(sim.ref["omega"]),
-              int(obs_kind), int(sim.observer_on), f(obs_gains), int(o_lag), int(o_obs), int(noise_model),
-              float(noise.beta if noise else 0.0))
-    after = (f(A), f(lim), f(D), int(n_ch), float(chain.T), f(plant.G), f(plant.Jw), f(plant.friction_params),
-             f(plant.J), f(plant.J_inv), i64(d_kind), f(d_par), f(d_time), float(sim.h), float(sim.limit))
-    return before, after
+    packed = _pack(sim.ctrl_every or 0, LAWS[law.kind], law_h, gains, sim.ref["q"], sim.ref["omega"], obs_kind,
+                   sim.observer_on, obs_gains, o_lag, o_obs, noise_model, noise.beta if noise else 0.0, A, lim, D, n_ch,
+                   chain.T, plant.G, plant.Jw, plant.friction_params, plant.J, plant.J_inv, d_kind, d_par, d_time, sim.h,
+                   sim.limit)
+    return packed, noise_on
 
 
 def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
     indices and their stage-1 signals (:func:`recorded_aux`)."""
     B = sim.B
-    before, after = _inputs(sim)
-    noise_u, noise_idx, held_noise, counters = _noise_draws(sim, n, used=before[11] > 0)
+    packed, noise_on = _inputs(sim)
+    noise_u, noise_idx, held_noise, counters = _noise_draws(sim, n, used=noise_on)
     held = sim._held["u_cmd"]
     u_held = np.zeros((B, 3)) if held is None else np.array(held, dtype=float, order="C")
     rec_steps = np.arange(sim.k, sim.k + n)
@@ -189,9 +187,8 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     div_col = np.zeros(B, dtype=np.int64)
     x = np.array(sim.x, order="C")  # a new array, as a Python step makes: callers may hold views of the old
     frozen = sim.frozen.copy()
-    wheeled_spacecraft_segment(x, int(n), int(sim.k), *before, np.ascontiguousarray(noise_u, dtype=np.float64),
-                               np.ascontiguousarray(noise_idx, dtype=np.int64), *after, frozen, u_held,
-                               int(sim.record_every if record else 0), rec_x, rec_u, rec_q, rec_d, div_step, div_col)
+    _segment(x, n, sim.k, packed, noise_u, noise_idx, frozen, u_held, sim.record_every if record else 0, rec_x, rec_u,
+             rec_q, rec_d, div_step, div_col)
     # as Python: a member diverges at t + h of the step that starts at t = k h
     diverged = [(int(b), int(div_col[b]), float(div_step[b]) * sim.h + sim.h) for b in np.flatnonzero(div_step >= 0)]
     return Segment(n, x, frozen, {"u_cmd": u_held, **held_noise}, diverged,
@@ -220,22 +217,29 @@ def recorded_aux(sim: "Simulation", X: np.ndarray, U: np.ndarray, Qm: np.ndarray
             "controller_states": ctrl_s[sim.active]}
 
 
-def _segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w_ref, obs, obs_on, obs_gains, o_lag, o_obs,
-             noise_model, beta, noise_u, noise_idx, A, lim, D, n_ch, T, G, Jw, friction, J, J_inv, d_kind, d_par,
-             d_time, h, limit, frozen, u_held, rec_every, rec_x, rec_u, rec_q, rec_d, div_step, div_col) -> None:
-    """Call :func:`wheeled_spacecraft_segment` with its one signature: C-contiguous float64
-    arrays (``x``, ``u_held`` and the recordings are written in place and made so by the
-    caller), boolean ``frozen``, int64 index arrays, Python ints and floats (see
-    :func:`sim_core.loops.rigid_spacecraft._segment` for why one signature). :func:`advance`
-    calls the kernel with the same types, its switch-state inputs converted once
-    (:func:`_inputs`)."""
+def _pack(ctrl_every, law, law_h, gains, q_ref, w_ref, obs, obs_on, obs_gains, o_lag, o_obs, noise_model, beta, A,
+          lim, D, n_ch, T, G, Jw, friction, J, J_inv, d_kind, d_par, d_time, h, limit) -> tuple[tuple, tuple]:
+    """The kernel's inputs that stay put between switch changes, in its order and its types:
+    those before the noise draws, and those after them (:func:`_segment`)."""
     f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
     i64 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
-    wheeled_spacecraft_segment(
-        x, int(n), int(k0), int(ctrl_every), int(law), int(law_h), f(gains), f(q_ref), f(w_ref), int(obs), int(obs_on),
-        f(obs_gains), int(o_lag), int(o_obs), int(noise_model), float(beta), f(noise_u), i64(noise_idx), f(A), f(lim),
-        f(D), int(n_ch), float(T), f(G), f(Jw), f(friction), f(J), f(J_inv), i64(d_kind), f(d_par), f(d_time), float(h),
-        float(limit), frozen, u_held, int(rec_every), rec_x, rec_u, rec_q, rec_d, div_step, div_col)
+    return ((int(ctrl_every), int(law), int(law_h), f(gains), f(q_ref), f(w_ref), int(obs), int(obs_on), f(obs_gains),
+             int(o_lag), int(o_obs), int(noise_model), float(beta)),
+            (f(A), f(lim), f(D), int(n_ch), float(T), f(G), f(Jw), f(friction), f(J), f(J_inv), i64(d_kind), f(d_par),
+             f(d_time), float(h), float(limit)))
+
+
+def _segment(x, n, k0, packed, noise_u, noise_idx, frozen, u_held, rec_every, rec_x, rec_u, rec_q, rec_d, div_step,
+             div_col) -> None:
+    """Call :func:`wheeled_spacecraft_segment` with its one signature: ``packed`` from
+    :func:`_pack`, C-contiguous float64 arrays (``x``, ``u_held`` and the recordings are
+    written in place and made so by the caller), boolean ``frozen``, int64 index arrays,
+    Python ints and floats (see :func:`sim_core.loops.rigid_spacecraft._segment` for why one
+    signature)."""
+    before, after = packed
+    wheeled_spacecraft_segment(x, int(n), int(k0), *before, np.ascontiguousarray(noise_u, dtype=np.float64),
+                               np.ascontiguousarray(noise_idx, dtype=np.int64), *after, frozen, u_held, int(rec_every),
+                               rec_x, rec_u, rec_q, rec_d, div_step, div_col)
 
 
 def warm() -> None:
@@ -243,11 +247,12 @@ def warm() -> None:
     x = np.zeros((1, 20))
     x[0, 0] = x[0, 13] = 1.0
     e3 = np.eye(3)[None]
-    _segment(x, 1, 0, 0, 2, 1, np.ones((1, 3)), x[:, :4], np.zeros((1, 3)), 1, 1, np.ones((1, 5)), 10, 13, 1, 0.01,
-             np.full((1, 1, 4), 0.5), np.zeros(1), np.eye(3), np.ones(3), np.zeros((0, 0)), 3, 0.05, np.eye(3),
-             np.ones((1, 3)), np.ones((1, 4)), e3, e3, np.ones(1, dtype=np.int64), np.zeros((1, 3, 1, 3)), np.zeros((1, 2)), 0.01, 1e6,
-             np.zeros(1, dtype=bool), np.zeros((1, 3)), 1, np.empty((1, 1, 20)), np.empty((1, 1, 3)),
-             np.empty((1, 1, 4)), np.empty((1, 1, 3)), np.full(1, -1, dtype=np.int64), np.zeros(1, dtype=np.int64))
+    packed = _pack(0, 2, 1, np.ones((1, 3)), x[:, :4], np.zeros((1, 3)), 1, 1, np.ones((1, 5)), 10, 13, 1, 0.01,
+                   np.eye(3), np.ones(3), np.zeros((0, 0)), 3, 0.05, np.eye(3), np.ones((1, 3)), np.ones((1, 4)), e3,
+                   e3, np.ones(1, dtype=np.int64), np.zeros((1, 3, 1, 3)), np.zeros((1, 2)), 0.01, 1e6)
+    _segment(x, 1, 0, packed, np.full((1, 1, 4), 0.5), np.zeros(1), np.zeros(1, dtype=bool), np.zeros((1, 3)), 1,
+             np.empty((1, 1, 20)), np.empty((1, 1, 3)), np.empty((1, 1, 4)), np.empty((1, 1, 3)),
+             np.full(1, -1, dtype=np.int64), np.zeros(1, dtype=np.int64))
 
 
 @kernel
