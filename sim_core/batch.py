@@ -19,6 +19,7 @@ import numpy as np
 from sim_core.result import Result
 from sim_core.scenario import ScenarioError
 from sim_core.simulation import Simulation
+from sim_core.streaming_metrics import whole_series_signals
 
 CHUNK_MEMBERS = 10_000
 #: the samples a member of a Monte Carlo run keeps by default (the metrics sample at their own rate)
@@ -44,14 +45,17 @@ def kept_every(sim: Simulation, record_every: int | None) -> int:
 def record_bytes_per_member(sim: Simulation, names: list[str] | None = None, record_every: int | None = None) -> int:
     """Bytes the recording of one member of a run like ``sim`` takes: float64 samples of the
     recorded signals (``names``; default the scenario's ``record``, else every signal, as
-    :meth:`Simulation.run` records), every ``record_every``-th step (default the scenario's)."""
+    :meth:`Simulation.run` records), every ``record_every``-th step (default the scenario's),
+    and the series that metrics needing the whole of it keep at the metrics' rate
+    (:func:`~sim_core.streaming_metrics.whole_series_signals`)."""
     names = names if names is not None else sim.scenario.record
     sig = sim.signals_now()
     keep = set(n for n in (names if names is not None else sig) if n in sig)
     keep |= {m.signal for m in sim.scenario.metrics if m.signal in sig}
-    per_sample = sum(int(np.prod(sig[n].shape[1:], dtype=int)) for n in keep) * 8
+    size = lambda n: int(np.prod(sig[n].shape[1:], dtype=int)) * 8  # noqa: E731
     samples = sim.n_steps // kept_every(sim, record_every) + 2
-    return max(1, per_sample * samples)
+    whole = sum(size(n) for n in whole_series_signals(sim.scenario.metrics) if n in sig)
+    return max(1, sum(size(n) for n in keep) * samples + whole * (sim.n_steps // sim.record_every + 2))
 
 
 def check_record_size(per_member: int, members: int, samples: int, limit: int = MAX_RESULT_BYTES) -> None:

@@ -17,9 +17,18 @@ values equal :func:`sim_core.metrics.evaluate` on the same samples (up to summat
 
 The accumulator update is one kernel, :func:`metric_sample`, that a compiled loop calls in
 its step loop (:mod:`sim_core.loops.rigid_spacecraft`) and :meth:`MetricStream.feed` calls
-on blocks of samples computed in numpy. Overshoot, crossing and the path lengths need the
-whole series (a sign chosen from the largest excursion, unwrapped angles): their signal is
-kept at the metric rate and evaluated at the end.
+on blocks of samples computed in numpy.
+
+The path lengths stream too, on the signal's vector samples instead of a scalar series
+(:func:`path_sample`): ``Σ ‖x_k - x_{k-1}‖`` with the previous sample kept per member, the
+Euler-angle path with each difference unwrapped as ``np.unwrap`` corrects it (a jump past π
+taken modulo 2π). So a run's memory does not grow with its samples for them (hu2017's
+``euler_path`` used to keep every member's quaternion at every step until the end).
+
+Overshoot and crossing need the whole series (the side a component approaches zero from is
+that of its first departure beyond 1e-6 of its largest magnitude, which is known only at
+the end): their signal is kept at the metric rate and evaluated at the end
+(:func:`whole_series_signals` names them, for the memory a run reserves).
 """
 
 from __future__ import annotations
@@ -28,6 +37,7 @@ from typing import Sequence
 
 import numpy as np
 
+from sim_core.math import euler321_from_quat
 from sim_core.math.compiled import entry, kernel
 from sim_core.metrics import evaluate, scalar_series
 
@@ -36,6 +46,8 @@ SETTLING, MEAN, MAXIMUM, ENERGY, EFFORT, RMS, FINAL = range(7)
 STREAMED = {"settling_time": SETTLING, "steady_state_error": MEAN, "steady_state_max": MAXIMUM, "energy": ENERGY,
             "effort": EFFORT, "rmse": RMS, "final": FINAL, "max": MAXIMUM, "max_abs": MAXIMUM}
 N_ACC = 6
+#: metric kinds that stream as paths, with whether their differences are unwrapped (angles)
+PATHS = {"path_length": False, "euler_path_length": True}
 #: per-metric parameters: threshold, until (energy/effort), window start
 N_PAR = 3
 
@@ -92,6 +104,53 @@ def metric_value(kind, acc) -> float:
     return acc[0]
 
 
+@kernel
+def unwrapped_difference(dd):
+    """A difference of two angles as ``np.unwrap`` (period 2π) corrects it: unchanged below
+    π in magnitude, else ``mod(dd + π, 2π) - π`` (``+π`` for a positive ``dd`` that lands on
+    ``-π``), added to ``dd`` as numpy adds its correction."""
+    if abs(dd) < np.pi:
+        return dd
+    period = 2.0 * np.pi
+    m = np.fmod(dd + np.pi, period)  # numpy's mod: the sign of the divisor
+    if m < 0.0:
+        m += period
+    elif m == 0.0:
+        m = 0.0
+    ddmod = m - np.pi
+    if ddmod == -np.pi and dd > 0.0:
+        ddmod = np.pi
+    return dd + (ddmod - dd)
+
+
+@kernel
+def path_sample(wrap, a, x):
+    """Update one path's accumulators ``a`` = [length, samples, previous sample (n)] with the
+    sample ``x`` (n): the length grows by ``‖x - x_prev‖`` (each component's difference
+    unwrapped when ``wrap``; :func:`unwrapped_difference`)."""
+    n = x.shape[0]
+    if a[1] > 0.0:
+        s = 0.0
+        for i in range(n):
+            d = x[i] - a[2 + i]
+            if wrap:
+                d = unwrapped_difference(d)
+            s += d * d
+        a[0] += np.sqrt(s)
+    for i in range(n):
+        a[2 + i] = x[i]
+    a[1] += 1.0
+
+
+@entry
+def _feed_path_block(wrap, acc, X):
+    """Samples ``X`` (B, R, E, n) into ``acc`` (B, E, 2 + n), ``E`` paths a member."""
+    for b in range(X.shape[0]):
+        for r in range(X.shape[1]):
+            for e in range(X.shape[2]):
+                path_sample(wrap, acc[b, e], X[b, r, e])
+
+
 @entry
 def _feed_block(kinds, pars, acc, Y, T):
     """Samples ``Y`` (B, M, R) at times ``T`` (R) into ``acc`` (B, M, N_ACC)."""
@@ -114,12 +173,24 @@ def _feed(kinds, pars, acc, Y, T) -> None:
     _feed_block(np.ascontiguousarray(kinds, dtype=np.int64), f(pars), acc, f(Y), f(T))
 
 
+def _feed_path(wrap: bool, acc: np.ndarray, X: np.ndarray) -> None:
+    """:func:`_feed_path_block` with its one signature (see :func:`warm`)."""
+    _feed_path_block(int(wrap), acc, np.ascontiguousarray(X, dtype=np.float64))
+
+
 def warm() -> None:
     """Compile (or load) the block kernels, under the kernel cache's lock."""
     kinds = np.zeros(1, dtype=np.int64)
     acc = np.zeros((1, 1, N_ACC))
     _feed(kinds, np.zeros((1, N_PAR)), acc, np.zeros((1, 1, 1)), np.zeros(1))
     _values(kinds, acc, np.zeros((1, 1)))
+    _feed_path(True, np.zeros((1, 1, 5)), np.zeros((1, 1, 1, 3)))
+
+
+def whole_series_signals(metrics: Sequence) -> set[str]:
+    """The signals that a run keeps at the metrics' rate to the end, for metrics that need
+    the whole series (neither sampled nor paths)."""
+    return {m.signal for m in metrics if m.kind not in STREAMED and m.kind not in PATHS}
 
 
 class MetricStream:
@@ -128,7 +199,8 @@ class MetricStream:
     def __init__(self, metrics: Sequence, t_first: float, t_last: float):
         self.metrics = list(metrics)
         self.streamed = [m for m in self.metrics if m.kind in STREAMED]
-        self.whole = [m for m in self.metrics if m.kind not in STREAMED]
+        self.paths = [m for m in self.metrics if m.kind in PATHS]
+        self.whole = [m for m in self.metrics if m.kind not in STREAMED and m.kind not in PATHS]
         self.kinds = np.array([STREAMED[m.kind] for m in self.streamed], dtype=np.int64)
         self.pars = np.zeros((len(self.streamed), N_PAR))
         span = t_last - t_first
@@ -141,6 +213,8 @@ class MetricStream:
             else:
                 self.pars[i, 2] = -np.inf
         self.acc: np.ndarray | None = None
+        #: per path metric: its accumulators (B, E, 2 + n) and the shape of its value
+        self._paths: dict[str, tuple[np.ndarray, tuple[int, ...]]] = {}
         self._series: dict[str, list[np.ndarray]] = {m.signal: [] for m in self.whole}
         self._t: list[np.ndarray] = []
 
@@ -163,6 +237,8 @@ class MetricStream:
             B = next(iter(signals.values())).shape[0]
             Y = np.stack([_series(m, signals[m.signal]) for m in self.streamed], axis=1)
             _feed(self.kinds, self.pars, self.allocate(B), Y, t)
+        for m in self.paths:
+            self._feed_one_path(m, signals[m.signal])
         for name in self._series:
             self._series[name].append(signals[name])
         if self.whole:
@@ -174,11 +250,30 @@ class MetricStream:
             v = np.empty(self.acc.shape[:2])
             _values(self.kinds, self.acc, v)
             out.update({m.name: v[:, i] for i, m in enumerate(self.streamed)})
+        for m in self.paths:
+            acc, shape = self._paths[m.name]
+            out[m.name] = acc[..., 0].reshape(shape)
         if self.whole:
             t = np.concatenate(self._t)
             sig = {k: np.concatenate(v, axis=1) for k, v in self._series.items()}
             out.update({m.name: evaluate(m, t, sig) for m in self.whole})
         return {m.name: out[m.name] for m in self.metrics}
+
+    def _feed_one_path(self, m, x: np.ndarray) -> None:
+        """A block of a path metric's signal (B, R, ..., n): as :func:`sim_core.metrics.evaluate`
+        takes it (the agents chosen, a quaternion turned into its 3-2-1 angles), one path per
+        member and leading component, along the last axis."""
+        if m.agent is not None:
+            x = x[:, :, m.agent]
+        if m.kind == "euler_path_length":
+            x = euler321_from_quat(x)
+        if x.ndim == 2:
+            x = x[..., None]
+        B, R, n = x.shape[0], x.shape[1], x.shape[-1]
+        X = x.reshape(B, R, -1, n)
+        if m.name not in self._paths:
+            self._paths[m.name] = (np.zeros((B, X.shape[2], 2 + n)), (B,) + x.shape[2:-1])
+        _feed_path(PATHS[m.kind], self._paths[m.name][0], X)
 
 
 def _series(metric, x: np.ndarray) -> np.ndarray:

@@ -55,6 +55,48 @@ def test_stream_equals_evaluating_the_whole_recording():
             np.testing.assert_allclose(got[m.name], whole[m.name], rtol=1e-13, atol=1e-13, err_msg=f"{m.name} {cuts}")
 
 
+PATHS = [
+    Metric(name="euler_path", kind="euler_path_length", signal="q"),
+    Metric(name="path_agent", kind="path_length", signal="p", agent=1),
+    Metric(name="path_agents", kind="path_length", signal="p"),
+]
+
+
+def test_paths_stream_with_angles_unwrapped_as_numpy_and_keep_no_series():
+    """The path lengths are accumulated sample by sample (the previous sample kept per
+    member), the Euler angles' jumps past π unwrapped as ``np.unwrap`` does, whatever the
+    blocks; the stream keeps no series for them."""
+    rng = np.random.default_rng(7)
+    T = 80
+    t = np.linspace(0.0, 4.0, T)
+    yaw = 0.5 + 2.0 * t[None, :] * rng.uniform(0.8, 1.2, size=(4, 1))  # passes +π (and 3π): ψ jumps by -2π
+    pitch = 0.3 * np.sin(t)[None, :] * np.ones((4, 1))
+    q = np.stack([np.cos(yaw / 2) * np.cos(pitch / 2), -np.sin(yaw / 2) * np.sin(pitch / 2),
+                  np.cos(yaw / 2) * np.sin(pitch / 2), np.sin(yaw / 2) * np.cos(pitch / 2)], axis=-1)
+    p = np.cumsum(rng.normal(size=(4, T, 3, 3)), axis=1)  # three agents' positions
+    q[2, 50:] = np.nan  # a diverged member
+    sig = {"q": q, "p": p}
+    whole = {m.name: evaluate(m, t, sig) for m in PATHS}
+    raw = np.diff(np.stack([np.arctan2(2 * (q[..., 0] * q[..., 3] + q[..., 1] * q[..., 2]),
+                                       1 - 2 * (q[..., 2] ** 2 + q[..., 3] ** 2))], -1), axis=1)
+    assert (np.abs(raw[[0, 1, 3]]) > np.pi).any()  # the yaw does jump: the unwrapping is exercised
+    assert np.isnan(whole["euler_path"][2]) and whole["path_agents"].shape == (4, 3)
+    for cuts in ([T], [1] * T, [5, 1, 41, 33]):
+        stream = MetricStream(PATHS, t[0], t[-1])
+        assert stream.whole == [] and len(stream.paths) == 3
+        i = 0
+        for n in cuts:
+            stream.feed(t[i:i + n], {k: v[:, i:i + n] for k, v in sig.items()})
+            i += n
+        assert all(len(v) == 0 for v in stream._series.values()) and stream._t == []
+        got = stream.values()
+        for m in PATHS:
+            assert got[m.name].shape == whole[m.name].shape
+            np.testing.assert_allclose(got[m.name], whole[m.name], rtol=1e-12, atol=0, err_msg=f"{m.name} {cuts}")
+    assert whole["euler_path"][0] == pytest.approx(np.sum(np.linalg.norm(np.diff(
+        np.stack([yaw[0], pitch[0], np.zeros(T)], -1), axis=0), axis=-1)), rel=1e-9)  # the unwrapped path itself
+
+
 @pytest.fixture
 def peer(scenario_doc):
     return apply_overrides(scenario_doc("peers/basilisk_mrp_feedback"), {

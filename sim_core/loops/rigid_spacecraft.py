@@ -92,7 +92,7 @@ _SPLIT_MEMBERS = 256
 
 def metrics_in_loop(sim: "Simulation", stream: MetricStream) -> bool:
     """Whether every metric of ``stream`` is one this loop samples itself."""
-    return not stream.whole and all(
+    return not stream.whole and not stream.paths and all(
         m.signal in METRIC_SIGNALS and m.agent is None for m in stream.streamed)
 
 
