@@ -206,24 +206,25 @@ class Disturbance:
 
     def kernel_terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
         """The terms for a compiled loop (:func:`disturbance_into`): kind codes
-        ``(terms,)``, parameters ``(terms, 3, B, size)`` (value, amplitude or slope; frequency;
-        phase) and times ``(terms, 2)`` (start, end); none while switched off. None when a
-        term has no kernel (a kind a plugin added)."""
+        ``(terms,)``, parameters ``(B, terms, 3, size)`` (value, amplitude or slope; frequency;
+        phase), members first so that a loop cuts them with its other per-member inputs, and
+        times ``(terms, 2)`` (start, end); none while switched off. None when a term has no
+        kernel (a kind a plugin added)."""
         terms = self.terms if self.enabled else []
         if any(type(term) not in _TERM_CODES for term in terms):
             return None
         kinds = np.array([_TERM_CODES[type(term)] for term in terms], dtype=np.int64)
-        par = np.zeros((len(terms), 3, self.B, self.size))
+        par = np.zeros((self.B, len(terms), 3, self.size))
         times = np.zeros((len(terms), 2))
         for i, term in enumerate(terms):
             if isinstance(term, Sinusoid):
-                par[i, 0], par[i, 1], par[i, 2] = term.a, term.w, term.phi
+                par[:, i, 0], par[:, i, 1], par[:, i, 2] = term.a, term.w, term.phi
             elif isinstance(term, Ramp):
-                par[i, 0], times[i] = term.slope, (term.t0, np.inf)
+                par[:, i, 0], times[i] = term.slope, (term.t0, np.inf)
             elif isinstance(term, Step):
-                par[i, 0], times[i] = term.value, (term.t0, term.t1)
+                par[:, i, 0], times[i] = term.value, (term.t0, term.t1)
             else:
-                par[i, 0] = term.value
+                par[:, i, 0] = term.value
         return kinds, par, times
 
 
@@ -232,25 +233,25 @@ _TERM_CODES: dict[type, int] = {Constant: 0, Sinusoid: 1, Step: 2, Ramp: 3}
 
 
 @kernel
-def disturbance_into(kind, par, times, b, t, out, v):
-    """Member ``b``'s ``d(t) = 0 + Σ terms`` into ``out``, term by term as
-    :meth:`Disturbance.__call__` adds them (``kind``, ``par``, ``times``: from
-    :meth:`Disturbance.kernel_terms`; ``v``: scratch of ``out``'s size)."""
+def disturbance_into(kind, par, times, t, out, v):
+    """One member's ``d(t) = 0 + Σ terms`` into ``out``, term by term as
+    :meth:`Disturbance.__call__` adds them (``kind``, ``times`` and the member's row ``par``
+    (terms, 3, size) of :meth:`Disturbance.kernel_terms`; ``v``: scratch of ``out``'s size)."""
     n = out.shape[0]
     for i in range(n):
         out[i] = 0.0
     for k in range(kind.shape[0]):
         if kind[k] == 1:
-            sinusoid_into(par[k, 0, b], par[k, 1, b], par[k, 2, b], t, v)
+            sinusoid_into(par[k, 0], par[k, 1], par[k, 2], t, v)
         elif kind[k] == 2:
             on = times[k, 0] <= t < times[k, 1]
             for i in range(n):
-                v[i] = par[k, 0, b, i] if on else 0.0
+                v[i] = par[k, 0, i] if on else 0.0
         elif kind[k] == 3:
             for i in range(n):
-                v[i] = par[k, 0, b, i] * (t - times[k, 0]) if t >= times[k, 0] else 0.0
+                v[i] = par[k, 0, i] * (t - times[k, 0]) if t >= times[k, 0] else 0.0
         else:
             for i in range(n):
-                v[i] = par[k, 0, b, i]
+                v[i] = par[k, 0, i]
         for i in range(n):
             out[i] = out[i] + v[i]

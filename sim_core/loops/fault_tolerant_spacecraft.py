@@ -111,16 +111,16 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     f_kind, f_on, f_onset, f_end, f_mask, f_value = chain.faults.kernel_arrays(B)
     d_kind, d_par, d_time = sim.disturbance.kernel_terms()
     n_D = float(law._dnorm()) if law.kind == "adaptive_integral_sliding_mode" else 1.0
-    inputs = (_gains(law, B), sim.ref["q"], sim.ref["omega"], sim.plant.J, sim.plant.J_inv, f_value)
+    inputs = (_gains(law, B), sim.ref["q"], sim.ref["omega"], sim.plant.J, sim.plant.J_inv, f_value, d_par)
     shared = (sim.k, sim.ctrl_every or 0, LAWS[law.kind][0], _state_at(sim), n_D, A, lim, D, n_ch, f_kind, f_on,
-              f_onset, f_end, f_mask, d_kind, d_par, d_time, sim.h, float(sim.limit), sim.record_every if record else 0)
+              f_onset, f_end, f_mask, d_kind, d_time, sim.h, float(sim.limit), sim.record_every if record else 0)
     run = lambda m: run_kernel(sim, m, _segment, inputs, shared, (3,), n_ch, 3, _SPLIT_WORK)  # noqa: E731
     return segment_of(sim, n, record, run)
 
 
-def _segment(x, gains, q_ref, w_ref, J, J_inv, f_value, frozen, u_held, rec_x, rec_u, rec_c, rec_d, div_step,
+def _segment(x, gains, q_ref, w_ref, J, J_inv, f_value, d_par, frozen, u_held, rec_x, rec_u, rec_c, rec_d, div_step,
              div_col, n, k0, ctrl_every, law, c_at, n_D, A, lim, D, n_ch, f_kind, f_on, f_onset, f_end, f_mask,
-             d_kind, d_par, d_time, h, limit, rec_every) -> None:
+             d_kind, d_time, h, limit, rec_every) -> None:
     """Call :func:`fault_tolerant_spacecraft_segment` with its one signature: C-contiguous
     float64 arrays (the outputs are written in place and made so by the caller), boolean
     ``frozen``, int64 index arrays, Python ints and floats (see
@@ -139,11 +139,11 @@ def warm() -> None:
     x = np.zeros((1, 14))
     x[0, 0] = 1.0
     e3 = np.eye(3)[None]
-    _segment(x, np.ones((1, 10)), x[:, :4], np.zeros((1, 3)), e3, e3, np.zeros((1, 1, 3)), np.zeros(1, dtype=bool),
-             np.zeros((1, 3)), np.empty((1, 1, 14)), np.empty((1, 1, 3)), np.empty((1, 1, 3)), np.empty((1, 1, 3)),
+    _segment(x, np.ones((1, 10)), x[:, :4], np.zeros((1, 3)), e3, e3, np.zeros((1, 1, 3)), np.zeros((1, 1, 3, 3)),
+             np.zeros(1, dtype=bool), np.zeros((1, 3)), np.empty((1, 1, 14)), np.empty((1, 1, 3)), np.empty((1, 1, 3)), np.empty((1, 1, 3)),
              np.full(1, -1, dtype=np.int64), np.zeros(1, dtype=np.int64), 1, 0, 0, AISMC,
              np.array([7, 10, 12]), 1.0, np.eye(3), np.ones(3), np.eye(3), 3, np.zeros(1), np.zeros(1), np.zeros(1),
-             np.ones(1), np.ones((1, 3)), np.zeros(1, dtype=np.int64), np.zeros((1, 3, 1, 3)), np.zeros((1, 2)), 0.01,
+             np.ones(1), np.ones((1, 3)), np.zeros(1, dtype=np.int64), np.zeros((1, 2)), 0.01,
              1e6, 1)
 
 
@@ -178,7 +178,7 @@ def _law_with_rates(law, xs, dx, c_at, q, w, qr, wr, g, J, out, T):
 
 
 @kernel
-def _derivative(xs, dx, u, t, cmd, b, cfg, P, W):
+def _derivative(xs, dx, u, t, cmd, cfg, P, W):
     """ẋ of one member at state ``xs`` into ``dx`` under command ``u`` (computed into ``u``
     first when ``cmd``), the delivered channels into ``W[0]`` and the disturbance into
     ``W[3]``. Mirrors :meth:`Simulation._deriv`; the arguments come grouped in tuples (an
@@ -197,7 +197,7 @@ def _derivative(xs, dx, u, t, cmd, b, cfg, P, W):
         _command(law, q, w, qr, wr, z, alpha, g, n_D, J, u, S, qe)
     channels_into(u, A, lim, dem[0:n_ch])
     faults_into(dem[0:n_ch], f_kind, on, f_mask, f_val, ch[0:n_ch])
-    disturbance_into(d_kind, d_par, d_time, b, t, d, v3)
+    disturbance_into(d_kind, d_par, d_time, t, d, v3)
     to_plant_into(ch[0:n_ch], D, tau)
     for i in range(3):  # the body torque d + D τ_f (RigidSpacecraft.derivative)
         tau[i] = d[i] + tau[i]
@@ -232,8 +232,8 @@ def fault_tolerant_spacecraft_segment(x, n, k0, ctrl_every, law, c_at, n_D, gain
     sampled = ctrl_every > 0
     for b in range(B):
         xb = x[b]
-        P = (gains[b], q_ref[b], w_ref[b], J[b], J_inv[b], A, lim, D, on, f_kind, f_mask, f_value[b], d_kind, d_par,
-             d_time)
+        P = (gains[b], q_ref[b], w_ref[b], J[b], J_inv[b], A, lim, D, on, f_kind, f_mask, f_value[b], d_kind,
+             d_par[b], d_time)
         us = u_held[b] if sampled else u
         r = 0
         for j in range(n):
@@ -242,7 +242,7 @@ def fault_tolerant_spacecraft_segment(x, n, k0, ctrl_every, law, c_at, n_D, gain
             faults_on_into(on, f_on, f_onset, f_end, t)
             for s in range(4):
                 ts = t + stage_state_into(xs, xb, ks, s, h)
-                _derivative(xs, ks[s], us, ts, not sampled or (s == 0 and k % ctrl_every == 0), b, cfg, P, W)
+                _derivative(xs, ks[s], us, ts, not sampled or (s == 0 and k % ctrl_every == 0), cfg, P, W)
                 if s == 0:
                     if rec_every > 0 and k % rec_every == 0:
                         record_into(rec_x[b, r], rec_u[b, r], rec_c[b, r], rec_d[b, r], xb, us, ch, d)

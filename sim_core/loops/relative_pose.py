@@ -91,17 +91,17 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     d_kind, d_par, d_time = sim.disturbance.kernel_terms()
     code, gains, c_at = _law(sim)
     orbit = np.stack([plant.a, plant.e, plant.mu[:, 0], plant.m[:, 0]], axis=1)
-    inputs = (gains, sim.ref["q"], sim.ref["p"], orbit, plant.J, plant.J_inv, f_value)
+    inputs = (gains, sim.ref["q"], sim.ref["p"], orbit, plant.J, plant.J_inv, f_value, d_par)
     shared = (sim.k, sim.ctrl_every or 0, code, c_at, A, lim, D, n_ch, f_kind, f_on, f_onset, f_end, f_mask, d_kind,
-              d_par, d_time, sim.h, float(sim.limit), sim.record_every if record else 0)
+              d_time, sim.h, float(sim.limit), sim.record_every if record else 0)
     run = lambda m: run_kernel(sim, m, _segment, inputs, shared, (6,), n_ch, sim.disturbance.size,  # noqa: E731
                                _SPLIT_WORK)
     return segment_of(sim, n, record, run)
 
 
-def _segment(x, gains, q_ref, p_ref, orbit, J, J_inv, f_value, frozen, u_held, rec_x, rec_u, rec_c, rec_d, div_step,
-             div_col, n, k0, ctrl_every, law, c_at, A, lim, D, n_ch, f_kind, f_on, f_onset, f_end, f_mask, d_kind,
-             d_par, d_time, h, limit, rec_every) -> None:
+def _segment(x, gains, q_ref, p_ref, orbit, J, J_inv, f_value, d_par, frozen, u_held, rec_x, rec_u, rec_c, rec_d,
+             div_step, div_col, n, k0, ctrl_every, law, c_at, A, lim, D, n_ch, f_kind, f_on, f_onset, f_end, f_mask,
+             d_kind, d_time, h, limit, rec_every) -> None:
     """Call :func:`relative_pose_segment` with its one signature: C-contiguous float64 arrays
     (the outputs are written in place and made so by the caller), boolean ``frozen``, int64
     index arrays, Python ints and floats (see :func:`sim_core.loops.rigid_spacecraft._segment`
@@ -123,11 +123,11 @@ def warm() -> None:
     e3 = np.eye(3)[None]
     g = np.concatenate([[0.7, 0.01, 0.03, 3, 3, 2, 2, 0.5, 1e-3, 1e-3, 0.01, 1e-6, 300.0], np.eye(3).ravel()])[None]
     _segment(x, g, x[:, :4].copy(), np.zeros((1, 3)), np.array([[7e6, 0.01, 3.986e14, 300.0]]), e3, e3,
-             np.zeros((1, 0, 6)), np.zeros(1, dtype=bool), np.zeros((1, 6)), np.empty((1, 1, 20)),
+             np.zeros((1, 0, 6)), np.zeros((1, 0, 3, 6)), np.zeros(1, dtype=bool), np.zeros((1, 6)), np.empty((1, 1, 20)),
              np.empty((1, 1, 6)), np.empty((1, 1, 6)), np.empty((1, 1, 6)), np.full(1, -1, dtype=np.int64),
              np.zeros(1, dtype=np.int64), 1, 0, 0, DFF, np.array([14, -1]), np.zeros((0, 0)), np.ones(6),
              np.zeros((0, 0)), 6, np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros((0, 6)),
-             np.zeros(0, dtype=np.int64), np.zeros((0, 3, 1, 6)), np.zeros((0, 2)), 0.05, 1e12, 1)
+             np.zeros(0, dtype=np.int64), np.zeros((0, 2)), 0.05, 1e12, 1)
 
 
 @kernel
@@ -151,7 +151,7 @@ def _law_into(law, xs, dx, c_at, cmd, qr, pr, g, orb, out, S):
 
 
 @kernel
-def _derivative(xs, dx, u, t, cmd, b, cfg, P, Wk):
+def _derivative(xs, dx, u, t, cmd, cfg, P, Wk):
     """ẋ of one member at state ``xs`` into ``dx`` under the wrench ``u`` (computed into ``u``
     first when ``cmd``), the delivered channels into ``Wk[0]`` and the disturbance into
     ``Wk[1]``. Mirrors :meth:`Simulation._deriv`; the arguments come grouped in tuples (an
@@ -164,7 +164,7 @@ def _derivative(xs, dx, u, t, cmd, b, cfg, P, Wk):
     _law_into(law, xs, dx, c_at, cmd, qr, pr, g, orb, u if cmd else u_scr, S)
     channels_into(u, A, lim, dem[0:n_ch])
     faults_into(dem[0:n_ch], f_kind, on, f_mask, f_val, ch[0:n_ch])
-    disturbance_into(d_kind, d_par, d_time, b, t, d, v6)
+    disturbance_into(d_kind, d_par, d_time, t, d, v6)
     to_plant_into(ch[0:n_ch], D, up)
     dx[13] = relative_pose_derivative_into(xs[0:4], xs[4:7], xs[7:10], xs[10:13], xs[13], up, d, orb[0], orb[1],
                                            orb[2], orb[3], J, Ji, dx[0:4], dx[4:7], dx[7:10], dx[10:13], F, T, C)
@@ -193,7 +193,7 @@ def relative_pose_segment(x, n, k0, ctrl_every, law, c_at, gains, q_ref, p_ref, 
     for b in range(B):
         xb = x[b]
         P = (gains[b], q_ref[b], p_ref[b], orbit[b], J[b], J_inv[b], A, lim, D, on, f_kind, f_mask, f_value[b], d_kind,
-             d_par, d_time, S)
+             d_par[b], d_time, S)
         us = u_held[b] if sampled else u
         r = 0
         for j in range(n):
@@ -202,7 +202,7 @@ def relative_pose_segment(x, n, k0, ctrl_every, law, c_at, gains, q_ref, p_ref, 
             faults_on_into(on, f_on, f_onset, f_end, t)
             for s in range(4):
                 ts = t + stage_state_into(xs, xb, ks, s, h)
-                _derivative(xs, ks[s], us, ts, not sampled or (s == 0 and k % ctrl_every == 0), b, cfg, P, Wk)
+                _derivative(xs, ks[s], us, ts, not sampled or (s == 0 and k % ctrl_every == 0), cfg, P, Wk)
                 if s == 0:
                     if rec_every > 0 and k % rec_every == 0:
                         record_into(rec_x[b, r], rec_u[b, r], rec_c[b, r], rec_d[b, r], xb, us, ch, d)

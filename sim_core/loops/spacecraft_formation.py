@@ -95,17 +95,17 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     d_kind, d_par, d_time = sim.disturbance.kernel_terms()
     code, gains, flags, c_at = _law(sim)
     inputs = (gains, sim.ref["q"], sim.ref["omega"], plant.J, plant.J_inv, plant.adjacency, plant.reference_gain,
-              f_value)
+              f_value, d_par)
     shared = (sim.k, sim.ctrl_every or 0, code, flags, c_at, A, lim, D, n_ch, f_kind, f_on, f_onset, f_end, f_mask,
-              d_kind, d_par, d_time, sim.h, float(sim.limit), sim.record_every if record else 0)
+              d_kind, d_time, sim.h, float(sim.limit), sim.record_every if record else 0)
     N = plant.n_agents
     run = lambda m: run_kernel(sim, m, _segment, inputs, shared, (N, 3), N * n_ch, 3, _SPLIT_WORK // N)  # noqa: E731
     return segment_of(sim, n, record, run)
 
 
-def _segment(x, gains, q_ref, w_ref, J, J_inv, adj, b_ref, f_value, frozen, u_held, rec_x, rec_u, rec_c, rec_d,
-             div_step, div_col, n, k0, ctrl_every, law, flags, c_at, A, lim, D, n_ch, f_kind, f_on, f_onset, f_end,
-             f_mask, d_kind, d_par, d_time, h, limit, rec_every) -> None:
+def _segment(x, gains, q_ref, w_ref, J, J_inv, adj, b_ref, f_value, d_par, frozen, u_held, rec_x, rec_u, rec_c,
+             rec_d, div_step, div_col, n, k0, ctrl_every, law, flags, c_at, A, lim, D, n_ch, f_kind, f_on, f_onset,
+             f_end, f_mask, d_kind, d_time, h, limit, rec_every) -> None:
     """Call :func:`spacecraft_formation_segment` with its one signature: C-contiguous float64
     arrays (the outputs are written in place and made so by the caller), boolean ``frozen``,
     int64 index arrays, Python ints and floats (see
@@ -126,11 +126,11 @@ def warm() -> None:
     x[0, 0] = x[0, 4] = 1.0
     J = np.broadcast_to(np.eye(3), (1, N, 3, 3)).copy()
     _segment(x, np.ones((1, 5)), x[:, :4].copy(), np.zeros((1, 3)), J, J, np.ones((1, N, N)), np.ones((1, N)),
-             np.zeros((1, 0, 3 * N)), np.zeros(1, dtype=bool), np.zeros((1, N, 3)), np.empty((1, 1, x.shape[1])),
+             np.zeros((1, 0, 3 * N)), np.zeros((1, 0, 3, 3)), np.zeros(1, dtype=bool), np.zeros((1, N, 3)), np.empty((1, 1, x.shape[1])),
              np.empty((1, 1, 3 * N)), np.empty((1, 1, 3 * N)), np.empty((1, 1, 3)), np.full(1, -1, dtype=np.int64),
              np.zeros(1, dtype=np.int64), 1, 0, 0, SYNC, np.zeros(3, dtype=np.int64), np.array([7 * N, 10 * N]),
              np.zeros((0, 0)), np.ones(3), np.zeros((0, 0)), 3, np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0),
-             np.zeros((0, 3 * N)), np.zeros(0, dtype=np.int64), np.zeros((0, 3, 1, 3)), np.zeros((0, 2)), 0.05, 1e6, 1)
+             np.zeros((0, 3 * N)), np.zeros(0, dtype=np.int64), np.zeros((0, 2)), 0.05, 1e6, 1)
 
 
 @kernel
@@ -159,7 +159,7 @@ def _command(law, flags, c_at, xs, q, w, qr, wr, adj, bb, J, g, out, dxs, S):
 
 
 @kernel
-def _derivative(xs, dx, u, t, cmd, b, cfg, P, W):
+def _derivative(xs, dx, u, t, cmd, cfg, P, W):
     """ẋ of one member at state ``xs`` into ``dx`` under the command ``u`` (N, 3) (computed
     into ``u`` first when ``cmd``; the law's state rates are computed in every stage), the
     delivered channels into ``W[0]`` and the disturbance into ``W[1]``. Mirrors
@@ -177,7 +177,7 @@ def _derivative(xs, dx, u, t, cmd, b, cfg, P, W):
     for j in range(N):  # ActuatorChain.channels per agent: sat(A u_j)
         channels_into(u[j], A, lim, dem[j * n_ch:(j + 1) * n_ch])
     faults_into(dem[0:N * n_ch], f_kind, on, f_mask, f_val, ch[0:N * n_ch])
-    disturbance_into(d_kind, d_par, d_time, b, t, d, v3)
+    disturbance_into(d_kind, d_par, d_time, t, d, v3)
     dq = dx[0:4 * N].reshape((N, 4))
     dw = dx[4 * N:7 * N].reshape((N, 3))
     for j in range(N):  # every agent: u_p,j + d (Formation.derivative)
@@ -211,7 +211,7 @@ def spacecraft_formation_segment(x, n, k0, ctrl_every, law, flags, c_at, gains, 
     for b in range(B):
         xb = x[b]
         P = (gains[b], q_ref[b], w_ref[b], J[b], J_inv[b], adj[b], b_ref[b], A, lim, D, on, f_kind, f_mask, f_value[b],
-             d_kind, d_par, d_time, scratch)
+             d_kind, d_par[b], d_time, scratch)
         us = u_held[b] if sampled else u
         us_flat = us.reshape(us.shape[0] * 3)
         r = 0
@@ -221,7 +221,7 @@ def spacecraft_formation_segment(x, n, k0, ctrl_every, law, flags, c_at, gains, 
             faults_on_into(on, f_on, f_onset, f_end, t)
             for s in range(4):
                 ts = t + stage_state_into(xs, xb, ks, s, h)
-                _derivative(xs, ks[s], us, ts, not sampled or (s == 0 and k % ctrl_every == 0), b, cfg, P, W)
+                _derivative(xs, ks[s], us, ts, not sampled or (s == 0 and k % ctrl_every == 0), cfg, P, W)
                 if s == 0:
                     if rec_every > 0 and k % rec_every == 0:
                         record_into(rec_x[b, r], rec_u[b, r], rec_c[b, r], rec_d[b, r], xb, us_flat, ch, d)

@@ -46,6 +46,7 @@ from sim_core.observers.ref23_standin import ref23_observer_derivative_into, ref
 from sim_core.plants.rigid_spacecraft import wheel_momentum_into, wheeled_body_derivative_into
 from sim_core.loops import Segment
 from sim_core.loops.divergence import first_out_of_range
+from sim_core.loops.member_split import run_split
 from sim_core.loops.switch_state_inputs import per_switch_state
 from sim_core.sensors.attitude_noise import attitude_noise_into
 
@@ -61,6 +62,11 @@ OBSERVERS: dict[str, tuple[int, tuple[str, ...]]] = {
     "finite_time_velocity": (1, ("q_hat", "omega_hat")),
     "ref23_standin_observer": (2, ("x1_hat", "x2_hat")),
 }
+
+
+#: member-steps below which a segment runs in the calling thread only (a live session's
+#: frame, one member a few steps, never waits for a thread)
+_SPLIT_WORK = 1024
 
 
 def not_covered(sim: "Simulation") -> str | None:
@@ -105,7 +111,7 @@ def _blocks(sim: "Simulation") -> list[str]:
 
 
 def _noise_draws(sim: "Simulation", n: int, used: bool = True) -> tuple[np.ndarray, np.ndarray, dict, dict]:
-    """The attitude sensor's uniforms for steps ``sim.k .. sim.k + n - 1``, drawn as
+    """The attitude sensor's uniforms (B, draws, 4) for steps ``sim.k .. sim.k + n - 1``, drawn as
     ``Simulation._sample`` draws them (same counters, same calls), the index of each step's
     draw (0: the one held before the segment), and the held draw and counter after it (for
     the segment's ``held`` and ``counters``). Not ``used`` (a sensor switched off: the kernel
@@ -115,7 +121,7 @@ def _noise_draws(sim: "Simulation", n: int, used: bool = True) -> tuple[np.ndarr
     sensor = sim.att_noise
     B = sim.B
     if sensor is None:
-        return np.zeros((1, B, 4)), np.zeros(n, dtype=np.int64), {}, {}
+        return np.zeros((B, 1, 4)), np.zeros(n, dtype=np.int64), {}, {}
     k = np.arange(sim.k, sim.k + n)
     if sensor.period is None:
         counters = k
@@ -126,7 +132,7 @@ def _noise_draws(sim: "Simulation", n: int, used: bool = True) -> tuple[np.ndarr
         last = int(counters[-1])
         if last != sim._noise_counter["q"]:
             held = sensor.sample(sim.seed, sim.member_ids, last, (B, 4))
-        return np.zeros((1, B, 4)), np.zeros(n, dtype=np.int64), {"noise_q": held}, {"q": last}
+        return np.zeros((B, 1, 4)), np.zeros(n, dtype=np.int64), {"noise_q": held}, {"q": last}
     draws = [np.zeros((B, 4)) if held is None else held]
     idx = np.empty(n, dtype=np.int64)
     last = sim._noise_counter["q"]
@@ -135,7 +141,7 @@ def _noise_draws(sim: "Simulation", n: int, used: bool = True) -> tuple[np.ndarr
             last = c
             draws.append(sensor.sample(sim.seed, sim.member_ids, c, (B, 4)))
         idx[j] = len(draws) - 1
-    return np.ascontiguousarray(np.stack(draws)), idx, {"noise_q": draws[-1]}, {"q": last}
+    return np.stack(draws, axis=1), idx, {"noise_q": draws[-1]}, {"q": last}  # (B, draws, 4): members first
 
 
 @per_switch_state
@@ -187,8 +193,11 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     div_col = np.zeros(B, dtype=np.int64)
     x = np.array(sim.x, order="C")  # a new array, as a Python step makes: callers may hold views of the old
     frozen = sim.frozen.copy()
-    _segment(x, n, sim.k, packed, noise_u, noise_idx, frozen, u_held, sim.record_every if record else 0, rec_x, rec_u,
-             rec_q, rec_d, div_step, div_col)
+    members, shared = packed
+    run_split(_segment, B, B * n >= _SPLIT_WORK,
+              (x, *members, np.ascontiguousarray(noise_u, dtype=np.float64), frozen, u_held, rec_x, rec_u, rec_q, rec_d,
+               div_step, div_col),
+              (n, sim.k, np.ascontiguousarray(noise_idx, dtype=np.int64), sim.record_every if record else 0, shared))
     # as Python: a member diverges at t + h of the step that starts at t = k h
     diverged = [(int(b), int(div_col[b]), float(div_step[b]) * sim.h + sim.h) for b in np.flatnonzero(div_step >= 0)]
     return Segment(n, x, frozen, {"u_cmd": u_held, **held_noise}, diverged,
@@ -219,26 +228,29 @@ def recorded_aux(sim: "Simulation", X: np.ndarray, U: np.ndarray, Qm: np.ndarray
 
 def _pack(ctrl_every, law, law_h, gains, q_ref, w_ref, obs, obs_on, obs_gains, o_lag, o_obs, noise_model, beta, A,
           lim, D, n_ch, T, G, Jw, friction, J, J_inv, d_kind, d_par, d_time, h, limit) -> tuple[tuple, tuple]:
-    """The kernel's inputs that stay put between switch changes, in its order and its types:
-    those before the noise draws, and those after them (:func:`_segment`)."""
+    """The kernel's inputs that stay put between switch changes, in its types: the
+    per-member arrays (members first, cut with the state when a segment runs on every core)
+    and the rest (:func:`_segment`)."""
     f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
     i64 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
-    return ((int(ctrl_every), int(law), int(law_h), f(gains), f(q_ref), f(w_ref), int(obs), int(obs_on), f(obs_gains),
-             int(o_lag), int(o_obs), int(noise_model), float(beta)),
-            (f(A), f(lim), f(D), int(n_ch), float(T), f(G), f(Jw), f(friction), f(J), f(J_inv), i64(d_kind), f(d_par),
-             f(d_time), float(h), float(limit)))
+    return ((f(gains), f(q_ref), f(w_ref), f(obs_gains), f(Jw), f(friction), f(J), f(J_inv), f(d_par)),
+            (int(ctrl_every), int(law), int(law_h), int(obs), int(obs_on), int(o_lag), int(o_obs), int(noise_model),
+             float(beta), f(A), f(lim), f(D), int(n_ch), float(T), f(G), i64(d_kind), f(d_time), float(h),
+             float(limit)))
 
 
-def _segment(x, n, k0, packed, noise_u, noise_idx, frozen, u_held, rec_every, rec_x, rec_u, rec_q, rec_d, div_step,
-             div_col) -> None:
-    """Call :func:`wheeled_spacecraft_segment` with its one signature: ``packed`` from
-    :func:`_pack`, C-contiguous float64 arrays (``x``, ``u_held`` and the recordings are
-    written in place and made so by the caller), boolean ``frozen``, int64 index arrays,
-    Python ints and floats (see :func:`sim_core.loops.rigid_spacecraft._segment` for why one
-    signature)."""
-    before, after = packed
-    wheeled_spacecraft_segment(x, int(n), int(k0), *before, np.ascontiguousarray(noise_u, dtype=np.float64),
-                               np.ascontiguousarray(noise_idx, dtype=np.int64), *after, frozen, u_held, int(rec_every),
+def _segment(x, gains, q_ref, w_ref, obs_gains, Jw, friction, J, J_inv, d_par, noise_u, frozen, u_held, rec_x, rec_u,
+             rec_q, rec_d, div_step, div_col, n, k0, noise_idx, rec_every, shared) -> None:
+    """Call :func:`wheeled_spacecraft_segment` with its one signature: the per-member arrays
+    and ``shared`` from :func:`_pack`, the noise draws (B, draws, 4) and the outputs
+    C-contiguous float64 (``x``, ``u_held`` and the recordings are written in place and made
+    so by the caller), boolean ``frozen``, int64 index arrays, Python ints and floats (see
+    :func:`sim_core.loops.rigid_spacecraft._segment` for why one signature)."""
+    (ctrl_every, law, law_h, obs, obs_on, o_lag, o_obs, noise_model, beta, A, lim, D, n_ch, T, G, d_kind, d_time, h,
+     limit) = shared
+    wheeled_spacecraft_segment(x, int(n), int(k0), ctrl_every, law, law_h, gains, q_ref, w_ref, obs, obs_on,
+                               obs_gains, o_lag, o_obs, noise_model, beta, noise_u, noise_idx, A, lim, D, n_ch, T, G,
+                               Jw, friction, J, J_inv, d_kind, d_par, d_time, h, limit, frozen, u_held, int(rec_every),
                                rec_x, rec_u, rec_q, rec_d, div_step, div_col)
 
 
@@ -249,10 +261,11 @@ def warm() -> None:
     e3 = np.eye(3)[None]
     packed = _pack(0, 2, 1, np.ones((1, 3)), x[:, :4], np.zeros((1, 3)), 1, 1, np.ones((1, 5)), 10, 13, 1, 0.01,
                    np.eye(3), np.ones(3), np.zeros((0, 0)), 3, 0.05, np.eye(3), np.ones((1, 3)), np.ones((1, 4)), e3,
-                   e3, np.ones(1, dtype=np.int64), np.zeros((1, 3, 1, 3)), np.zeros((1, 2)), 0.01, 1e6)
-    _segment(x, 1, 0, packed, np.full((1, 1, 4), 0.5), np.zeros(1), np.zeros(1, dtype=bool), np.zeros((1, 3)), 1,
-             np.empty((1, 1, 20)), np.empty((1, 1, 3)), np.empty((1, 1, 4)), np.empty((1, 1, 3)),
-             np.full(1, -1, dtype=np.int64), np.zeros(1, dtype=np.int64))
+                   e3, np.ones(1, dtype=np.int64), np.zeros((1, 1, 3, 3)), np.zeros((1, 2)), 0.01, 1e6)
+    members, shared = packed
+    _segment(x, *members, np.full((1, 1, 4), 0.5), np.zeros(1, dtype=bool), np.zeros((1, 3)), np.empty((1, 1, 20)),
+             np.empty((1, 1, 3)), np.empty((1, 1, 4)), np.empty((1, 1, 3)), np.full(1, -1, dtype=np.int64),
+             np.zeros(1, dtype=np.int64), 1, 0, np.zeros(1, dtype=np.int64), 1, shared)
 
 
 @kernel
@@ -295,7 +308,7 @@ def _derivative(X, K, qm, u, t, cfg, P, S):
     tuples: an inlined call with more than 30 arguments does not compile."""
     q, w, Om, lag, ob1, ob2 = X
     dq, dw, dOm, dlag, dob1, dob2 = K
-    noise_model, beta, obs, law, law_h, n_ch, T, b = cfg
+    noise_model, beta, obs, law, law_h, n_ch, T = cfg
     A, lim, D, G, Jw, fr, J, J_inv, d_kind, d_par, d_time, og, g, qr, wr = P
     w_est, inj, zero3, dem, tau, u_p, d, tb, h_w, qt, v3, V, Ms, LU = S
     for i in range(n_ch):
@@ -313,7 +326,7 @@ def _derivative(X, K, qm, u, t, cfg, P, S):
     else:
         for i in range(n_ch):
             u_p[i] = tau[i]
-    disturbance_into(d_kind, d_par, d_time, b, t, d, v3)
+    disturbance_into(d_kind, d_par, d_time, t, d, v3)
     wheeled_body_derivative_into(q, w, Om, u_p, d, G, Jw, fr, J, J_inv, dq, dw, dOm, h_w, v3)
     if T > 0.0:
         for i in range(n_ch):
@@ -338,7 +351,7 @@ def _stage(X, K, t, cmd, nu, us, w_c, inj_c, qm, cfg, P, S):
     """One RK4 stage at the state viewed as ``X`` and time ``t``: measure, estimate, the
     command when ``cmd`` (into ``us``), the derivative into ``K``."""
     q, w, Om, lag, ob1, ob2 = X
-    noise_model, beta, obs, law, law_h, n_ch, T, b = cfg
+    noise_model, beta, obs, law, law_h, n_ch, T = cfg
     A, lim, D, G, Jw, fr, J, J_inv, d_kind, d_par, d_time, og, g, qr, wr = P
     w_est, inj, zero3, dem, tau, u_p, d, tb, h_w, qt, v3, V, Ms, LU = S
     _measure_estimate(q, ob1, ob2, nu, noise_model, beta, obs, og, qm, w_est, inj, qt, v3, Ms[0], LU)
@@ -380,15 +393,15 @@ def wheeled_spacecraft_segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w
     sixth = h / 6.0
     for b in range(B):
         xb = x[b]
-        cfg = (noise_model, beta, obs, law, law_h, n_ch, T, b)
-        P = (A, lim, D, G, Jw[b], friction[b], J[b], J_inv[b], d_kind, d_par, d_time, obs_gains[b], gains[b], q_ref[b],
+        cfg = (noise_model, beta, obs, law, law_h, n_ch, T)
+        P = (A, lim, D, G, Jw[b], friction[b], J[b], J_inv[b], d_kind, d_par[b], d_time, obs_gains[b], gains[b], q_ref[b],
              w_ref[b])
         us = u_held[b] if sampled else u
         r = 0
         for j in range(n):
             k = k0 + j
             t = k * h
-            nu = noise_u[noise_idx[j], b]
+            nu = noise_u[b, noise_idx[j]]
             for s in range(4):  # RK4 (same stage order and sums as sim_core.integrators.rk4)
                 if s == 0:
                     for i in range(NX):
