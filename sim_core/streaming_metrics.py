@@ -16,8 +16,9 @@ values equal :func:`sim_core.metrics.evaluate` on the same samples (up to summat
   run) or the whole run, and the final value.
 
 The accumulator update is one kernel, :func:`metric_sample`, that a compiled loop calls in
-its step loop (:mod:`sim_core.loops.rigid_spacecraft`) and :meth:`MetricStream.feed` calls
-on blocks of samples computed in numpy.
+its step loop (the rigid and the wheeled spacecraft's, through
+:mod:`sim_core.loops.loop_metrics`) and :meth:`MetricStream.feed` calls on blocks of samples
+computed in numpy (the other loops' recorded blocks, the Python-stepped loop).
 
 The path lengths stream too, on the signal's vector samples instead of a scalar series
 (:func:`path_sample`): ``Σ ‖x_k - x_{k-1}‖`` with the previous sample kept per member, the
@@ -215,6 +216,7 @@ class MetricStream:
         self.acc: np.ndarray | None = None
         #: per path metric: its accumulators (B, E, 2 + n) and the shape of its value
         self._paths: dict[str, tuple[np.ndarray, tuple[int, ...]]] = {}
+        self._path_block: np.ndarray | None = None
         self._series: dict[str, list[np.ndarray]] = {m.signal: [] for m in self.whole}
         self._t: list[np.ndarray] = []
 
@@ -223,6 +225,19 @@ class MetricStream:
         if self.acc is None:
             self.acc = np.zeros((members, len(self.streamed), N_ACC))
         return self.acc
+
+    def allocate_paths(self, members: int, n: int) -> np.ndarray:
+        """The accumulators ``(B, P, 2 + n)`` of every path metric (one path of ``n``
+        components each), for a compiled loop that updates them; each metric's own are
+        views of it (those a block fed already are carried over)."""
+        if self._path_block is None:
+            block = np.zeros((members, len(self.paths), 2 + n))
+            for i, m in enumerate(self.paths):
+                if m.name in self._paths:
+                    block[:, i:i + 1] = self._paths[m.name][0]
+                self._paths[m.name] = (block[:, i:i + 1], (members,))
+            self._path_block = block
+        return self._path_block
 
     def signals(self) -> set[str]:
         return {m.signal for m in self.metrics}
@@ -273,7 +288,11 @@ class MetricStream:
         X = x.reshape(B, R, -1, n)
         if m.name not in self._paths:
             self._paths[m.name] = (np.zeros((B, X.shape[2], 2 + n)), (B,) + x.shape[2:-1])
-        _feed_path(PATHS[m.kind], self._paths[m.name][0], X)
+        acc = self._paths[m.name][0]
+        work = np.ascontiguousarray(acc)  # a view of a compiled loop's block is not
+        _feed_path(PATHS[m.kind], work, X)
+        if work is not acc:
+            acc[...] = work
 
 
 def _series(metric, x: np.ndarray) -> np.ndarray:

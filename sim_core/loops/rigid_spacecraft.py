@@ -39,6 +39,7 @@ from sim_core.math.quaternion import quat_angle_of, quat_error_into, quat_normal
 from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
 from sim_core.loops import Segment
 from sim_core.loops.divergence import first_out_of_range
+from sim_core.loops.loop_metrics import in_loop, metric_codes, reduce_row
 from sim_core.loops.member_split import run_split
 from sim_core.streaming_metrics import N_ACC, N_PAR, MetricStream, metric_sample
 
@@ -77,34 +78,19 @@ def not_covered(sim: "Simulation") -> str | None:
     return None
 
 
-#: signals the loop computes itself for in-loop metrics, by code
-METRIC_SIGNALS = {"attitude_error_angle": 0, "torque": 1, "command": 2, "actuator_output": 3,
-                  "actuator_before_faults": 3, "omega": 4, "attitude_error_vector": 5}
-#: where each of them sits in the loop's signal row (:func:`_signal_row`): offset, length
-#: (the channels' length is the chain's)
-ROW_OFF = np.array([0, 4, 7, 13, 10, 1], dtype=np.int64)
-ROW_LEN = np.array([1, 3, 3, 0, 3, 3], dtype=np.int64)
-#: how a metric reduces its signal to a number per sample: norm, max |c|, component, |component|
-NORM, MAX_ABS, COMPONENT, ABS_COMPONENT = range(4)
+def metric_row(n_ch: int) -> dict[str, tuple[int, int]]:
+    """The signals the loop computes itself for in-loop metrics: where each sits in its
+    signal row (:func:`_signal_row`), offset and length."""
+    return {"attitude_error_angle": (0, 1), "attitude_error_vector": (1, 3), "torque": (4, 3), "command": (7, 3),
+            "omega": (10, 3), "actuator_output": (13, n_ch), "actuator_before_faults": (13, n_ch)}
+
 #: members below which a segment runs in the calling thread only
 _SPLIT_MEMBERS = 256
 
 
 def metrics_in_loop(sim: "Simulation", stream: MetricStream) -> bool:
     """Whether every metric of ``stream`` is one this loop samples itself."""
-    return not stream.whole and not stream.paths and all(
-        m.signal in METRIC_SIGNALS and m.agent is None for m in stream.streamed)
-
-
-def _metric_codes(stream: MetricStream | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Signal, reduction and component of each streamed metric, for the kernel."""
-    ms = stream.streamed if stream is not None else []
-    sig = np.array([METRIC_SIGNALS[m.signal] for m in ms], dtype=np.int64)
-    mode = np.array([(ABS_COMPONENT if m.kind == "max_abs" else COMPONENT) if m.component is not None
-                     else (MAX_ABS if m.kind == "max_abs" or m.reduce == "max_abs" else NORM) for m in ms],
-                    dtype=np.int64)
-    comp = np.array([m.component or 0 for m in ms], dtype=np.int64)
-    return sig, mode, comp
+    return in_loop(stream, metric_row(sim.chain.channel_shape[-1]))
 
 
 def advance(sim: "Simulation", n: int, record: bool) -> Segment:
@@ -140,15 +126,15 @@ def _advance(sim: "Simulation", n: int, rec_every: int, stream: MetricStream | N
     div_col = np.zeros(B, dtype=np.int64)
     x = np.array(sim.x, order="C")  # a new array, as a Python step makes: callers may hold views of the old
     frozen = sim.frozen.copy()
-    m_sig, m_mode, m_comp = _metric_codes(stream)
+    m_off, m_len, m_mode, m_comp = metric_codes(stream, metric_row(n_ch))
     if stream is not None:
         acc, kinds, pars, m_every = stream.allocate(B), stream.kinds, stream.pars, sim.record_every
     else:
-        acc, kinds, pars, m_every = np.zeros((B, 0, N_ACC)), m_sig, np.zeros((0, N_PAR)), 0
+        acc, kinds, pars, m_every = np.zeros((B, 0, N_ACC)), m_off, np.zeros((0, N_PAR)), 0
     per_member = (x, gains, sim.ref["q"], sim.ref["omega"], sim.plant.J, sim.plant.J_inv, frozen, u_held,
                   rec_x, rec_u, div_step, div_col, acc)
     shared = (n, sim.k, sim.ctrl_every or 0, LAWS[law.kind], A, lim, D, n_ch, sim.h, float(sim.limit), rec_every,
-              m_every, kinds, pars, m_sig, m_mode, m_comp)
+              m_every, kinds, pars, m_off, m_len, m_mode, m_comp)
     run_split(_segment, B, B >= _SPLIT_MEMBERS, per_member, shared)
     diverged = [(int(b), int(div_col[b]), float((div_step[b] + 1) * sim.h)) for b in np.flatnonzero(div_step >= 0)]
     return Segment(n, x, frozen, {"u_cmd": u_held}, diverged,
@@ -168,7 +154,7 @@ def recorded_aux(sim: "Simulation", X: np.ndarray, U: np.ndarray) -> dict:
 
 
 def _segment(x, gains, q_ref, w_ref, J, J_inv, frozen, u_held, rec_x, rec_u, div_step, div_col, acc,
-             n, k0, ctrl_every, law, A, lim, D, n_ch, h, limit, rec_every, m_every, kinds, pars, m_sig, m_mode,
+             n, k0, ctrl_every, law, A, lim, D, n_ch, h, limit, rec_every, m_every, kinds, pars, m_off, m_len, m_mode,
              m_comp) -> None:
     """Call :func:`rigid_spacecraft_segment` with its one signature: C-contiguous float64
     arrays (``x``, ``u_held``, the recordings and ``acc`` are written in place and made so by
@@ -180,7 +166,7 @@ def _segment(x, gains, q_ref, w_ref, J, J_inv, frozen, u_held, rec_x, rec_u, div
     rigid_spacecraft_segment(x, int(n), int(k0), int(ctrl_every), int(law), f(gains), f(q_ref), f(w_ref),
                              f(A), f(lim), f(D), int(n_ch), f(J), f(J_inv), float(h), float(limit), frozen,
                              u_held, int(rec_every), rec_x, rec_u, div_step, div_col, int(m_every), i(kinds),
-                             f(pars), i(m_sig), i(m_mode), i(m_comp), acc)
+                             f(pars), i(m_off), i(m_len), i(m_mode), i(m_comp), acc)
 
 
 def warm() -> None:
@@ -192,7 +178,7 @@ def warm() -> None:
     _segment(x, np.ones((1, 3)), x[:, :4], np.zeros((1, 3)), e3, e3, np.zeros(1, dtype=bool), np.zeros((1, 3)),
              np.empty((1, 1, 7)), np.empty((1, 1, 3)), np.full(1, -1, dtype=np.int64), z.copy(),
              np.zeros((1, 1, N_ACC)), 1, 0, 0, 0, np.eye(3), np.ones(3), np.eye(3), 3, 0.1, 1e6, 1, 1, z,
-             np.zeros((1, N_PAR)), z, z, z)
+             np.zeros((1, N_PAR)), z, z, z, z)
 
 
 @kernel
@@ -231,7 +217,7 @@ def _derivative(q, w, u, A, lim, D, n_ch, J, J_inv, ch, tau, zero3, dq, dw):
 @kernel
 def _signal_row(q, w, qr, u, ch, n_ch, tau, qe, row):
     """The signals the metrics may sample, at the step's start, into ``row`` (laid out as
-    :data:`ROW`). Straight-line code: picking arrays under branches makes numba keep
+    :func:`metric_row`). Straight-line code: picking arrays under branches makes numba keep
     reference counts on every use, which cost more than computing all of them."""
     quat_error_into(q, qr, qe)
     row[0] = quat_angle_of(qe)
@@ -244,29 +230,10 @@ def _signal_row(q, w, qr, u, ch, n_ch, tau, qe, row):
         row[13 + i] = ch[i]
 
 
-@kernel
-def _reduce(row, off, m, mode, comp) -> float:
-    """``row[off:off+m]`` reduced by ``mode`` (:data:`NORM` ...) to one sample."""
-    if mode == 2:
-        return row[off + comp]
-    if mode == 3:
-        return abs(row[off + comp])
-    y = 0.0
-    for i in range(m):
-        a = abs(row[off + i])
-        if mode == 1:
-            if a != a:
-                return a  # nan, as numpy's max
-            y = max(y, a)
-        else:
-            y += a * a
-    return y if mode == 1 else np.sqrt(y)
-
-
 @entry
 def rigid_spacecraft_segment(x, n, k0, ctrl_every, law, gains, q_ref, w_ref, A, lim, D, n_ch, J, J_inv, h,
                              limit, frozen, u_held, rec_every, rec_x, rec_u, div_step, div_col, m_every, kinds,
-                             pars, m_sig, m_mode, m_comp, acc):
+                             pars, m_off, m_len, m_mode, m_comp, acc):
     """``n`` RK4 steps from step ``k0`` for every member of ``x`` (B, 7), in place; every
     ``m_every``-th step (0: never) each metric of ``kinds`` takes its sample into ``acc``
     (:func:`sim_core.streaming_metrics.metric_sample`). Views are taken outside the step
@@ -280,10 +247,6 @@ def rigid_spacecraft_segment(x, n, k0, ctrl_every, law, gains, q_ref, w_ref, A, 
     work = np.empty(4)
     qe = np.empty(4)
     row = np.empty(13 + n_ch)
-    m_off = np.empty(M, dtype=np.int64)
-    m_len = np.empty(M, dtype=np.int64)
-    for m in range(M):
-        m_off[m], m_len[m] = ROW_OFF[m_sig[m]], (n_ch if m_sig[m] == 3 else ROW_LEN[m_sig[m]])
     u = np.empty(3)
     xs = np.empty(NX)
     xn = np.empty(NX)
@@ -326,7 +289,7 @@ def rigid_spacecraft_segment(x, n, k0, ctrl_every, law, gains, q_ref, w_ref, A, 
             if sample:
                 _signal_row(q_b, w_b, qr, ub, ch, n_ch, tau, qe, row)
                 for m in range(M):
-                    y = _reduce(row, m_off[m], m_len[m], m_mode[m], m_comp[m])
+                    y = reduce_row(row, m_off[m], m_len[m], m_mode[m], m_comp[m])
                     metric_sample(kinds[m], pars, accb, m, y, k * h)
             if frozen[b]:
                 continue

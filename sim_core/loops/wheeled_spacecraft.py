@@ -40,15 +40,18 @@ from sim_core.controllers.ref23_standin import ref23_standin_into
 from sim_core.disturbances.time_functions import disturbance_into
 from sim_core.math.compiled import entry, kernel
 from sim_core.math.functions import clip_scalar, matvec_into
-from sim_core.math.quaternion import quat_error_into, quat_normalize_into
+from sim_core.math.euler import euler321_into
+from sim_core.math.quaternion import quat_angle_of, quat_error_into, quat_normalize_into
 from sim_core.observers.finite_time_velocity import injection_into, observer_derivative_into
 from sim_core.observers.ref23_standin import ref23_observer_derivative_into, ref23_rate_into
 from sim_core.plants.rigid_spacecraft import wheel_momentum_into, wheeled_body_derivative_into
 from sim_core.loops import Segment
 from sim_core.loops.divergence import first_out_of_range
+from sim_core.loops.loop_metrics import in_loop, metric_codes, reduce_row
 from sim_core.loops.member_split import run_split
 from sim_core.loops.switch_state_inputs import per_switch_state
 from sim_core.sensors.attitude_noise import attitude_noise_into
+from sim_core.streaming_metrics import N_ACC, N_PAR, MetricStream, metric_sample, path_sample
 
 if TYPE_CHECKING:
     from sim_core.simulation import Simulation
@@ -173,9 +176,37 @@ def _inputs(sim: "Simulation") -> tuple[tuple[tuple, tuple], bool]:
     return packed, noise_on
 
 
+def metric_row(n_ch: int, observer: bool) -> dict[str, tuple[int, int]]:
+    """The signals the loop computes itself for in-loop metrics: where each sits in its
+    signal row (:func:`_signal_row`), offset and length (the rate estimate's error only with
+    an observer)."""
+    row = {"attitude_error_angle": (0, 1), "attitude_error_vector": (1, 3), "torque": (4, 3), "command": (7, 3),
+           "omega": (10, 3), "actuator_output": (16, n_ch), "actuator_before_faults": (16, n_ch)}
+    if observer:
+        row["omega_error"] = (13, 3)
+    return row
+
+
+def metrics_in_loop(sim: "Simulation", stream: MetricStream) -> bool:
+    """Whether every metric of ``stream`` is one this loop samples itself (the Euler-angle
+    path of the attitude included)."""
+    return in_loop(stream, metric_row(sim.chain.channel_shape[-1], sim.observer is not None), euler_paths=True)
+
+
 def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
     indices and their stage-1 signals (:func:`recorded_aux`)."""
+    return _advance(sim, n, sim.record_every if record else 0, None)
+
+
+def advance_with_metrics(sim: "Simulation", n: int, keep_every: int, stream: MetricStream) -> Segment:
+    """Run ``n`` steps, sampling ``stream``'s metrics every ``record_every``-th step inside the
+    loop and keeping every ``keep_every``-th step's stage-1 signals."""
+    return _advance(sim, n, keep_every, stream)
+
+
+def _advance(sim: "Simulation", n: int, rec_every: int, stream: MetricStream | None) -> Segment:
+    record = rec_every > 0
     B = sim.B
     packed, noise_on = _inputs(sim)
     noise_u, noise_idx, held_noise, counters = _noise_draws(sim, n, used=noise_on)
@@ -183,7 +214,7 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     u_held = np.zeros((B, 3)) if held is None else np.array(held, dtype=float, order="C")
     rec_steps = np.arange(sim.k, sim.k + n)
     if record:
-        rec_steps = rec_steps[rec_steps % sim.record_every == 0]
+        rec_steps = rec_steps[rec_steps % rec_every == 0]
     R = len(rec_steps) if record else 0
     rec_x = np.empty((B, R, sim.x.shape[1]))
     rec_u = np.empty((B, R, 3))
@@ -194,10 +225,18 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     x = np.array(sim.x, order="C")  # a new array, as a Python step makes: callers may hold views of the old
     frozen = sim.frozen.copy()
     members, shared = packed
+    n_ch = sim.chain.channel_shape[-1]
+    m_off, m_len, m_mode, m_comp = metric_codes(stream, metric_row(n_ch, sim.observer is not None))
+    if stream is not None:
+        acc, kinds, pars, m_every = stream.allocate(B), stream.kinds, stream.pars, sim.record_every
+        p_acc = stream.allocate_paths(B, 3)
+    else:
+        acc, kinds, pars, m_every, p_acc = np.zeros((B, 0, N_ACC)), m_off, np.zeros((0, N_PAR)), 0, np.zeros((B, 0, 5))
     run_split(_segment, B, B * n >= _SPLIT_WORK,
               (x, *members, np.ascontiguousarray(noise_u, dtype=np.float64), frozen, u_held, rec_x, rec_u, rec_q, rec_d,
-               div_step, div_col),
-              (n, sim.k, np.ascontiguousarray(noise_idx, dtype=np.int64), sim.record_every if record else 0, shared))
+               div_step, div_col, acc, p_acc),
+              (n, sim.k, np.ascontiguousarray(noise_idx, dtype=np.int64), rec_every, shared,
+               (m_every, kinds, pars, m_off, m_len, m_mode, m_comp)))
     # as Python: a member diverges at t + h of the step that starts at t = k h
     diverged = [(int(b), int(div_col[b]), float(div_step[b]) * sim.h + sim.h) for b in np.flatnonzero(div_step >= 0)]
     return Segment(n, x, frozen, {"u_cmd": u_held, **held_noise}, diverged,
@@ -240,7 +279,7 @@ def _pack(ctrl_every, law, law_h, gains, q_ref, w_ref, obs, obs_on, obs_gains, o
 
 
 def _segment(x, gains, q_ref, w_ref, obs_gains, Jw, friction, J, J_inv, d_par, noise_u, frozen, u_held, rec_x, rec_u,
-             rec_q, rec_d, div_step, div_col, n, k0, noise_idx, rec_every, shared) -> None:
+             rec_q, rec_d, div_step, div_col, acc, p_acc, n, k0, noise_idx, rec_every, shared, metrics) -> None:
     """Call :func:`wheeled_spacecraft_segment` with its one signature: the per-member arrays
     and ``shared`` from :func:`_pack`, the noise draws (B, draws, 4) and the outputs
     C-contiguous float64 (``x``, ``u_held`` and the recordings are written in place and made
@@ -248,10 +287,14 @@ def _segment(x, gains, q_ref, w_ref, obs_gains, Jw, friction, J, J_inv, d_par, n
     :func:`sim_core.loops.rigid_spacecraft._segment` for why one signature)."""
     (ctrl_every, law, law_h, obs, obs_on, o_lag, o_obs, noise_model, beta, A, lim, D, n_ch, T, G, d_kind, d_time, h,
      limit) = shared
+    m_every, kinds, pars, m_off, m_len, m_mode, m_comp = metrics
+    f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    i = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
     wheeled_spacecraft_segment(x, int(n), int(k0), ctrl_every, law, law_h, gains, q_ref, w_ref, obs, obs_on,
                                obs_gains, o_lag, o_obs, noise_model, beta, noise_u, noise_idx, A, lim, D, n_ch, T, G,
                                Jw, friction, J, J_inv, d_kind, d_par, d_time, h, limit, frozen, u_held, int(rec_every),
-                               rec_x, rec_u, rec_q, rec_d, div_step, div_col)
+                               rec_x, rec_u, rec_q, rec_d, div_step, div_col, int(m_every), i(kinds), f(pars), i(m_off),
+                               i(m_len), i(m_mode), i(m_comp), acc, p_acc)
 
 
 def warm() -> None:
@@ -263,9 +306,11 @@ def warm() -> None:
                    np.eye(3), np.ones(3), np.zeros((0, 0)), 3, 0.05, np.eye(3), np.ones((1, 3)), np.ones((1, 4)), e3,
                    e3, np.ones(1, dtype=np.int64), np.zeros((1, 1, 3, 3)), np.zeros((1, 2)), 0.01, 1e6)
     members, shared = packed
+    z = np.zeros(1, dtype=np.int64)
     _segment(x, *members, np.full((1, 1, 4), 0.5), np.zeros(1, dtype=bool), np.zeros((1, 3)), np.empty((1, 1, 20)),
              np.empty((1, 1, 3)), np.empty((1, 1, 4)), np.empty((1, 1, 3)), np.full(1, -1, dtype=np.int64),
-             np.zeros(1, dtype=np.int64), 1, 0, np.zeros(1, dtype=np.int64), 1, shared)
+             np.zeros(1, dtype=np.int64), np.zeros((1, 1, N_ACC)), np.zeros((1, 1, 5)), 1, 0, np.zeros(1, dtype=np.int64),
+             1, shared, (1, z, np.zeros((1, N_PAR)), z, z, z, z))
 
 
 @kernel
@@ -340,6 +385,27 @@ def _derivative(X, K, qm, u, t, cfg, P, S):
 
 
 @kernel
+def _signal_row(q, w, qr, us, tau, n_ch, u_p, G, w_est, qe, row):
+    """The signals the metrics may sample, at the step's start (stage 1), into ``row`` (laid
+    out as :func:`metric_row`): the attitude error's angle and vector part, the body torque
+    ``G u_p``, the command, ω, ω - ω̂ and the delivered channels. Straight-line code (see
+    :func:`sim_core.loops.rigid_spacecraft._signal_row`)."""
+    quat_error_into(q, qr, qe)
+    row[0] = quat_angle_of(qe)
+    for i in range(3):
+        row[1 + i] = qe[1 + i]
+        s = 0.0
+        for j in range(G.shape[1]):
+            s += G[i, j] * u_p[j]
+        row[4 + i] = s
+        row[7 + i] = us[i]
+        row[10 + i] = w[i]
+        row[13 + i] = w[i] - w_est[i]
+    for i in range(n_ch):
+        row[16 + i] = tau[i]
+
+
+@kernel
 def _views(v, m, o_lag, n_ch, o_obs, n_ob1, n_ob, nolag):
     """The blocks of a state-sized vector: q, ω, Ω, lag (or ``nolag``), observer 1 and 2."""
     lag = v[o_lag:o_lag + n_ch] if o_lag >= 0 else nolag
@@ -365,9 +431,12 @@ def _stage(X, K, t, cmd, nu, us, w_c, inj_c, qm, cfg, P, S):
 def wheeled_spacecraft_segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w_ref, obs, obs_on, obs_gains, o_lag,
                                o_obs, noise_model, beta, noise_u, noise_idx, A, lim, D, n_ch, T, G, Jw, friction, J,
                                J_inv, d_kind, d_par, d_time, h, limit, frozen, u_held, rec_every, rec_x, rec_u, rec_q,
-                               rec_d, div_step, div_col):
-    """``n`` RK4 steps from step ``k0`` for every member of ``x`` (B, n_x), in place. Views
-    are taken outside the step loop: a slice in the loop costs more than the step's math."""
+                               rec_d, div_step, div_col, m_every, kinds, pars, m_off, m_len, m_mode, m_comp, acc, p_acc):
+    """``n`` RK4 steps from step ``k0`` for every member of ``x`` (B, n_x), in place; every
+    ``m_every``-th step (0: never) each metric of ``kinds`` takes its stage-1 sample into
+    ``acc`` (:func:`sim_core.streaming_metrics.metric_sample`) and each Euler-angle path of
+    ``p_acc`` its angles (:func:`~sim_core.streaming_metrics.path_sample`). Views are taken
+    outside the step loop: a slice in the loop costs more than the step's math."""
     B, NX = x.shape[0], x.shape[1]
     m = G.shape[1]
     n_ob = 7 if obs == 1 else (6 if obs == 2 else 0)
@@ -379,6 +448,11 @@ def wheeled_spacecraft_segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w
     S = (w_est, inj, zero3, np.empty(max(n_ch, 1)), np.empty(max(n_ch, 1)), np.empty(max(m, n_ch, 1)), np.empty(3),
          np.empty(3), np.empty(3), np.empty(4), np.empty(3), np.empty((5, 3)), np.empty((3, 3, 3)), np.empty((3, 3)))
     d = S[6]
+    tau_s, u_p = S[4], S[5]
+    M_m, P_m = kinds.shape[0], p_acc.shape[1]
+    row = np.empty(16 + max(n_ch, 1))
+    qe = np.empty(4)
+    e3 = np.empty(3)
     nolag = np.empty(0)
     X = _views(xs, m, o_lag, n_ch, o_obs, n_ob1, n_ob, nolag)
     k1, k2, k3, k4 = ks[0], ks[1], ks[2], ks[3]
@@ -415,6 +489,15 @@ def wheeled_spacecraft_segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w
                         xs[i] = xb[i] + h * k3[i]
                 ts = t if s == 0 else (t + half if s < 3 else t + h)
                 _stage(X, KS[s], ts, cont or (s == 0 and k % ctrl_every == 0), nu, us, w_c, inj_c, qm, cfg, P, S)
+                if s == 0 and m_every > 0 and k % m_every == 0:
+                    _signal_row(X[0], X[1], q_ref[b], us, tau_s, n_ch, u_p, G, w_est, qe, row)
+                    for mm in range(M_m):
+                        y = reduce_row(row, m_off[mm], m_len[mm], m_mode[mm], m_comp[mm])
+                        metric_sample(kinds[mm], pars, acc[b], mm, y, t)
+                    if P_m > 0:
+                        euler321_into(X[0], e3)
+                        for pp in range(P_m):
+                            path_sample(True, p_acc[b, pp], e3)
                 if s == 0:
                     if rec_every > 0 and k % rec_every == 0:
                         for i in range(NX):

@@ -10,16 +10,34 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.functions import clip_scalar
+
+
+@kernel
+def euler321_into(q, out):
+    """One member's ``[ψ, θ, φ]`` (rad) of a unit quaternion ``q`` into ``out``::
+
+        ψ = atan2(2(q0 q3 + q1 q2), 1 - 2(q2² + q3²))
+        θ = asin(clip(2(q0 q2 - q3 q1), ±1))        in [-π/2, π/2]
+        φ = atan2(2(q0 q1 + q2 q3), 1 - 2(q1² + q2²))"""
+    w, x, y, z = q[0], q[1], q[2], q[3]
+    out[0] = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    out[1] = np.arcsin(clip_scalar(2.0 * (w * y - z * x), 1.0))
+    out[2] = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+
+
+@gufunc("(n),(m)->(m)")
+def _euler321(q, three, out):
+    euler321_into(q, out)
+
+
+_THREE = np.zeros(3)  # gives the gufunc its output length
+
 
 def euler321_from_quat(q: ArrayLike) -> NDArray[np.float64]:
-    """``[ψ, θ, φ]`` (rad) of a unit quaternion; θ in ``[-π/2, π/2]``."""
-    q = np.asarray(q, dtype=float)
-    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    out = np.empty(q.shape[:-1] + (3,))
-    out[..., 0] = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-    out[..., 1] = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
-    out[..., 2] = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-    return out
+    """``[ψ, θ, φ]`` (rad) of a unit quaternion (:func:`euler321_into`), over leading axes."""
+    return _euler321(np.asarray(q, dtype=float), _THREE)
 
 
 def quat_from_euler321(angles: ArrayLike) -> NDArray[np.float64]:

@@ -1,0 +1,63 @@
+"""The metrics a compiled loop samples itself, inside its step loop: each metric's signal
+found in the loop's signal row, reduced to one number per sample as
+:func:`sim_core.metrics.scalar_series` reduces it, and fed to
+:func:`~sim_core.streaming_metrics.metric_sample` (or, for an Euler-angle path, to
+:func:`~sim_core.streaming_metrics.path_sample`). A loop lists the signals its row holds
+(name → offset and length); :func:`in_loop` says whether every metric of a stream is one of
+them, and :func:`metric_codes` gives the kernel each metric's place and reduction."""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+
+from sim_core.math.compiled import kernel
+from sim_core.streaming_metrics import MetricStream
+
+#: how a metric reduces its signal to a number per sample: norm, max |c|, component, |component|
+NORM, MAX_ABS, COMPONENT, ABS_COMPONENT = range(4)
+
+
+def in_loop(stream: MetricStream, row: Mapping[str, tuple[int, int]], euler_paths: bool = False) -> bool:
+    """Whether a loop whose row holds the signals ``row`` samples every metric of ``stream``
+    itself (no agent picked, nothing needing the whole series; an Euler-angle path of the
+    attitude ``q`` when the loop takes ``euler_paths``)."""
+    if stream.whole:
+        return False
+    if any(not (euler_paths and m.kind == "euler_path_length" and m.signal == "q" and m.agent is None)
+           for m in stream.paths):
+        return False
+    return all(m.signal in row and m.agent is None for m in stream.streamed)
+
+
+def metric_codes(stream: MetricStream | None, row: Mapping[str, tuple[int, int]]
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Offset and length in the row, reduction and component of each streamed metric."""
+    ms = stream.streamed if stream is not None else []
+    off = np.array([row[m.signal][0] for m in ms], dtype=np.int64)
+    length = np.array([row[m.signal][1] for m in ms], dtype=np.int64)
+    mode = np.array([(ABS_COMPONENT if m.kind == "max_abs" else COMPONENT) if m.component is not None
+                     else (MAX_ABS if m.kind == "max_abs" or m.reduce == "max_abs" else NORM) for m in ms],
+                    dtype=np.int64)
+    comp = np.array([m.component or 0 for m in ms], dtype=np.int64)
+    return off, length, mode, comp
+
+
+@kernel
+def reduce_row(row, off, m, mode, comp) -> float:
+    """``row[off:off+m]`` reduced by ``mode`` (:data:`NORM` ...) to one sample."""
+    if mode == COMPONENT:
+        return row[off + comp]
+    if mode == ABS_COMPONENT:
+        return abs(row[off + comp])
+    y = 0.0
+    for i in range(m):
+        a = abs(row[off + i])
+        if mode == MAX_ABS:
+            if a != a:
+                return a  # nan, as numpy's max
+            y = max(y, a)
+        else:
+            y += a * a
+    return y if mode == MAX_ABS else np.sqrt(y)
