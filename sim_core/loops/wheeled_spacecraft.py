@@ -16,7 +16,12 @@ The sensor's uniforms are drawn in numpy before the kernel, by the sensor's own 
 (the counter-based streams), one draw per sample period, exactly when ``Simulation._sample``
 would draw them; the kernel only indexes them. At every recording step it writes the state,
 the stage-1 command, measured attitude and disturbance; :func:`recorded_aux` rebuilds the
-stage-1 signals from them with the components' batched functions.
+stage-1 signals from them with the components' batched functions. At every metric step it
+samples the metrics itself from its stage-1 signals (:func:`metric_row`, the Euler-angle path
+included; :mod:`sim_core.loops.loop_metrics`), so a run keeps only what it is asked to.
+Members are cut over the cores (:mod:`sim_core.loops.member_split`) when a segment is long
+enough; every per-member input, the noise draws and the disturbance included, has its member
+axis first so that each range gets its own.
 
 Covered: rigid spacecraft with reaction wheels (any axes, with or without friction); a law
 in :data:`LAWS` without states (their ``kernel_gains`` name the gains in kernel order); an
