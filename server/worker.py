@@ -18,6 +18,11 @@ import numpy as np
 from sim_core.scenario import ScenarioError, apply_overrides
 from sim_core.simulation import Simulation
 
+#: how much nicer than the lab server a local worker process runs: batch chunks take the CPU
+#: that the server and the live sessions (``web.live_session.SESSION_NICENESS``, less nice)
+#: leave, so a Monte Carlo job never stalls a classroom's frames
+JOB_NICENESS = 10
+
 
 def default_record(sim: Simulation) -> list[str]:
     names = list(sim.plant.state_shapes())
@@ -58,6 +63,7 @@ def process_entry(spec: dict[str, Any], out_path: str, conn) -> None:
     the result bytes to ``out_path`` (written whole, then renamed)."""
     import os
 
+    os.nice(JOB_NICENESS)
     last = [0.0]
 
     def progress(f: float) -> None:

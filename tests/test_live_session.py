@@ -50,3 +50,55 @@ def test_a_frame_crosses_to_the_server_as_strict_json_text_decoded_only_when_ask
     s._send_frame(s.frame())
     relay.frame_json = there.recv()["json"]
     assert relay.frame["step"] == 8  # a new frame's text is decoded anew
+
+
+def test_a_command_brings_the_frame_that_answers_it_forward(scenario_doc, monkeypatch):
+    """A session waits for its next frame on its command pipe: a command wakes it, and the
+    frame that shows the command's effect goes out then, not at the frame schedule (here one
+    frame a minute, so only the command can explain a frame within seconds)."""
+    import multiprocessing as mp
+    import threading
+
+    from web import live_session
+
+    monkeypatch.setattr(live_session, "FRAME_HZ", 1.0 / 60.0)
+    here, there = mp.Pipe()
+    s = LiveSession(scenario_doc("demos/spacecraft_slew"), seed=None, conn=here)
+    s.start_viser("k" * 32)  # its two views, on loopback
+    loop = threading.Thread(target=s.serve_forever, daemon=True)
+    loop.start()
+    try:
+        assert there.poll(30.0)
+        first = there.recv()
+        assert first["type"] == "frame" and '"playing":true' in first["json"]
+        there.send({"cmd": "pause", "id": 1})
+        got = []
+        while not any(m["type"] == "frame" for m in got):
+            assert there.poll(20.0), f"no frame answered the command (received {got})"
+            got.append(there.recv())
+        assert got[0]["type"] == "reply" and got[0]["id"] == 1 and got[0]["ok"]
+        frame = next(m for m in got if m["type"] == "frame")
+        assert '"playing":false' in frame["json"]
+    finally:
+        there.send({"cmd": "shutdown"})
+        loop.join(30.0)
+        for srv in s.servers:
+            srv.stop()
+    assert not loop.is_alive()
+
+
+def test_session_processes_run_nicer_than_the_server(scenario_doc):
+    """A live session's process runs SESSION_NICENESS nicer than the process that started it
+    (the lab server, which relays every session's frames and commands)."""
+    import os
+
+    from web.live_session import SESSION_NICENESS
+    from web.session_manager import SessionManager
+
+    manager = SessionManager(max_sessions=1)
+    try:
+        s = manager.create(scenario_doc("demos/spacecraft_slew"), seed=0)
+        mine = os.getpriority(os.PRIO_PROCESS, 0)
+        assert os.getpriority(os.PRIO_PROCESS, s.proc.pid) == min(19, mine + SESSION_NICENESS)
+    finally:
+        manager.shutdown()

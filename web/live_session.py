@@ -35,6 +35,11 @@ from web.commands import (Compare, CommandError, Ensemble, Pause, Play, Reset, S
 from web.session_history import SessionHistory
 
 FRAME_HZ = 30.0
+MIN_FRAME_GAP = 1.0 / 120.0  # s between frames at least, when commands bring frames forward
+#: how much nicer than the lab server a session process runs: the server relays every frame
+#: and routes every command of every session, so when a full classroom asks more CPU than
+#: the machine has, the sessions' frames wait, not the relay that the toggles go through
+SESSION_NICENESS = 5
 MAX_STEPS_PER_TICK = 5000
 STEP_CHUNK = 16  # steps between checks of the budget
 TICK_BUDGET = 0.025  # s of simulation per 1/30 s frame at most
@@ -496,6 +501,8 @@ class LiveSession:
         k = 0
         while not self.stop.is_set():
             self._poll_commands()
+            if self.stop.is_set():
+                break
             now = time.perf_counter()
             dt_sim = self.tick(now - last)
             last = now
@@ -506,7 +513,27 @@ class LiveSession:
                 with self.lock:
                     self._send_frame(self.frame(sig, sig_c, sig_e))
             k += 1
-            time.sleep(max(0.0, period - (time.perf_counter() - now)))
+            self._wait(now + period, now + MIN_FRAME_GAP)
+
+    def _wait(self, deadline: float, earliest: float) -> None:
+        """Sleep until ``deadline`` (the next frame's time), unless a command arrives first:
+        then return at once, or at ``earliest`` when it came sooner after the last frame, so
+        that the frame answering a toggle goes out without waiting for the schedule (up to a
+        frame period sooner), and a flood of commands costs at most one frame per
+        :data:`MIN_FRAME_GAP`."""
+        remaining = deadline - time.perf_counter()
+        if remaining <= 0.0:
+            return
+        if self.conn is None:
+            time.sleep(remaining)
+            return
+        try:
+            if not self.conn.poll(remaining):
+                return
+        except (EOFError, OSError):
+            self.stop.set()
+            return
+        time.sleep(max(0.0, earliest - time.perf_counter()))
 
     def _poll_commands(self) -> None:
         if self.conn is None:
@@ -555,8 +582,11 @@ def _free_port(host: str) -> int:
 def session_main(doc: dict, seed: int | None, key: str, conn) -> None:
     """Entry point of a live-session process; ``key`` opens its Viser servers."""
     try:
+        import os
+
         from sim_core import compiled_loop, kernel_cache
 
+        os.nice(SESSION_NICENESS)
         session = LiveSession(doc, seed, conn)
         # a session steps one way from its first step to its last (a share link replays it):
         # compiled when its loop is built; when it is not (a cold machine, the server's builder

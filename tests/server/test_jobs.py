@@ -179,3 +179,31 @@ def test_client_errors_and_submit_cli(lab_server, tmp_path):
     out = subprocess.run([sys.executable, "-m", "attlab.cli", "submit", PEER, "--server", srv.url, "--set",
                           "controller.K=-2"], capture_output=True, text=True, timeout=60)
     assert out.returncode == 2 and "controller.mrp_feedback.K" in out.stderr
+
+
+def test_a_worker_process_runs_nicer_than_the_server_and_the_live_sessions(tmp_path):
+    """A local worker process lowers its own priority JOB_NICENESS steps before it runs its
+    chunk (batch work takes the CPU the server and the live sessions leave), and still
+    delivers the chunk."""
+    import multiprocessing as mp
+    import os
+
+    from server.worker import JOB_NICENESS, process_entry
+    from web.live_session import SESSION_NICENESS
+
+    assert JOB_NICENESS > SESSION_NICENESS > 0
+    doc = read_document(SCENARIOS / "peers" / "basilisk_mrp_feedback.yaml")
+    parent, child = mp.Pipe(duplex=False)
+    out = tmp_path / "chunk.npz"
+    p = mp.get_context("spawn").Process(target=process_entry, args=(
+        {"doc": doc, "point": {"integrator.duration": 3.0}, "members": 2, "seed": 1, "member_offset": 0,
+         "disperse": False}, str(out), child))
+    p.start()
+    child.close()
+    kind, _ = parent.recv()
+    nice = os.getpriority(os.PRIO_PROCESS, p.pid)  # the process exists until it is joined
+    while kind == "progress":
+        kind, _ = parent.recv()
+    p.join(60)
+    assert kind == "done" and out.stat().st_size > 0
+    assert nice == min(19, os.getpriority(os.PRIO_PROCESS, 0) + JOB_NICENESS)
