@@ -16,7 +16,7 @@ values equal :func:`sim_core.metrics.evaluate` on the same samples (up to summat
   run) or the whole run, and the final value.
 
 The accumulator update is one kernel, :func:`metric_sample`, that a compiled loop calls in
-its step loop (the rigid and the wheeled spacecraft's, through
+its step loop (the rigid, the wheeled and the fault-tolerant spacecraft's, through
 :mod:`sim_core.loops.loop_metrics`) and :meth:`MetricStream.feed` calls on blocks of samples
 computed in numpy (the other loops' recorded blocks, the Python-stepped loop).
 

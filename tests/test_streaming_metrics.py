@@ -166,8 +166,10 @@ def test_cli_keeps_what_it_is_asked_to(tmp_path):
 @pytest.mark.parametrize("sid", ["hu2017/case_c", "demos/quadrotor_step", "hu2011/normal", "mehrabian2015/formation",
                                  "dong2016/dff"])
 def test_every_loops_metrics_do_not_depend_on_what_is_kept(sid):
-    """The loops other than the rigid one feed the metrics from their recorded blocks at the
-    metrics' rate, not from what the run keeps: keeping less changes no metric."""
+    """Whether a loop samples the metrics itself (the wheeled and the fault-tolerant ones) or
+    feeds them from its recorded blocks at the metrics' rate (the quadrotor, formation and
+    relative-pose loops), it never feeds them from what the run keeps: keeping less changes
+    no metric."""
     doc = read_document(catalog.resolve(sid))
     full = Simulation.from_document(doc).run()
     assert full.info["compiled"] is True and full.metrics
@@ -194,6 +196,34 @@ def test_the_wheeled_loop_samples_every_metric_itself_and_agrees_with_python(sid
     assert why is None and loop is wheeled_spacecraft and compiled_loop.metrics_in_loop(loop, sim, stream)
     assert stream.paths or sid.startswith("demos")  # hu2017's Euler-angle path is among them
     # the loop alone feeds this stream: every step of the run, then its final sample from numpy
+    seg = compiled_loop.advance_with_metrics(loop, sim, sim.n_steps, 2**62, stream)
+    assert list(seg.steps) == [0]  # it kept only the first step's signals
+    sim._apply(seg)
+    with np.errstate(all="ignore"):
+        stream.feed(np.array([sim.t]), {k: v[:, None] for k, v in sim.signals_now().items()})
+    got = stream.values()
+    slow = Simulation.from_document(doc, members=3, seed=5, compiled=False).run()
+    fast = Simulation.from_document(doc, members=3, seed=5).run(record_every=2**62)
+    assert fast.info["compiled"] and not slow.info["compiled"]
+    assert any(np.all(np.isfinite(v)) and np.any(v != 0) for v in got.values())  # they measured something
+    for k in slow.metrics:
+        np.testing.assert_allclose(got[k], slow.metrics[k], rtol=1e-12, atol=1e-14, err_msg=f"{sid} {k}")
+        np.testing.assert_allclose(fast.metrics[k], slow.metrics[k], rtol=1e-12, atol=1e-14, err_msg=f"{sid} {k}")
+
+
+@pytest.mark.parametrize("sid", ["hu2011/normal", "hu2011/stuck_case_i", "hu2011/outage", "mehrabian2015/single_sc"])
+def test_the_fault_tolerant_loop_samples_every_metric_itself_and_agrees_with_python(sid):
+    """The loop of the spacecraft under faults (AISMC with its adaptive states, thrusters
+    stuck or out from 5 s, the bounded law of seed-003) takes every metric's samples itself,
+    the law's states included: the stream it fed alone holds the same values as the
+    Python-stepped run's, and a compiled run's metrics equal them."""
+    from sim_core.loops import fault_tolerant_spacecraft
+
+    doc = apply_overrides(read_document(catalog.resolve(sid)), {"integrator.duration": 12.0})
+    sim = Simulation.from_document(doc, members=3, seed=5)
+    stream = MetricStream(sim.scenario.metrics, 0.0, sim.n_steps * sim.h)
+    loop, why = compiled_loop.coverage(sim)
+    assert why is None and loop is fault_tolerant_spacecraft and compiled_loop.metrics_in_loop(loop, sim, stream)
     seg = compiled_loop.advance_with_metrics(loop, sim, sim.n_steps, 2**62, stream)
     assert list(seg.steps) == [0]  # it kept only the first step's signals
     sim._apply(seg)

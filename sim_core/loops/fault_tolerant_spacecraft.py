@@ -14,8 +14,11 @@ kernels::
 
 and writes the state, the stage-1 command, the delivered channels and the disturbance at
 every recording step; :func:`sim_core.loops.segment_runs.recorded_aux` rebuilds the other
-stage-1 signals from them with the components' batched functions. The plant-independent
-parts of the step are :mod:`sim_core.loops.rk4_steps`.
+stage-1 signals from them with the components' batched functions. It samples the metrics
+itself (:func:`metric_row`: attitude error angle and vector, body torque D τ_f, command, ω,
+the channels delivered and before the faults, at each metric step's stage 1), so a run keeps
+only what it is asked to. The plant-independent parts of the step are
+:mod:`sim_core.loops.rk4_steps`.
 
 Covered: rigid spacecraft without wheels; the active law one of :data:`LAWS` (with its
 states: the PID's integral, the AISMC's z, α̂, β, the bounded law's filter (34), the Tayebi
@@ -43,10 +46,13 @@ from sim_core.controllers.quaternion_pid import quaternion_pid_into
 from sim_core.controllers.tayebi_standin import abdessameud_tayebi_into
 from sim_core.disturbances.time_functions import disturbance_into
 from sim_core.math.compiled import entry, kernel
+from sim_core.math.quaternion import quat_angle_of, quat_error_into
 from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
 from sim_core.loops import Segment
+from sim_core.loops.loop_metrics import in_loop, metric_codes, reduce_row
 from sim_core.loops.rk4_steps import faults_on_into, record_into, stage_state_into, step_end
 from sim_core.loops.segment_runs import composition_reason, run_kernel, segment_of
+from sim_core.streaming_metrics import N_ACC, N_PAR, MetricStream, metric_sample
 
 if TYPE_CHECKING:
     from sim_core.simulation import Simulation
@@ -98,9 +104,38 @@ def _state_at(sim: "Simulation") -> np.ndarray:
     return np.array(at + [-1] * (3 - len(at)), dtype=np.int64)
 
 
+def metric_row(sim: "Simulation") -> dict[str, tuple[int, int]]:
+    """The signals the loop computes itself for in-loop metrics: where each sits in its
+    signal row (:func:`_signal_row`), offset and length. The row ends with the state, so the
+    active law's states (``controller_<block>``, e.g. the AISMC's α̂) are in it too."""
+    n_ch = sim.chain.channel_shape[-1]
+    row = {"attitude_error_angle": (0, 1), "attitude_error_vector": (1, 3), "torque": (4, 3), "command": (7, 3),
+           "omega": (10, 3), "actuator_output": (13, n_ch), "actuator_before_faults": (13 + n_ch, n_ch)}
+    prefix = f"controller.{sim.active}."
+    for path, sl in sim.layout.slices.items():
+        if path.startswith(prefix):
+            row[f"controller_{path[len(prefix):]}"] = (13 + 2 * n_ch + sl.start, sl.stop - sl.start)
+    return row
+
+
+def metrics_in_loop(sim: "Simulation", stream: MetricStream) -> bool:
+    """Whether every metric of ``stream`` is one this loop samples itself."""
+    return in_loop(stream, metric_row(sim))
+
+
 def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
     indices and their stage-1 signals."""
+    return _advance(sim, n, sim.record_every if record else 0, None)
+
+
+def advance_with_metrics(sim: "Simulation", n: int, keep_every: int, stream: MetricStream) -> Segment:
+    """Run ``n`` steps, sampling ``stream``'s metrics every ``record_every``-th step inside the
+    loop and keeping every ``keep_every``-th step's stage-1 signals."""
+    return _advance(sim, n, keep_every, stream)
+
+
+def _advance(sim: "Simulation", n: int, rec_every: int, stream: MetricStream | None) -> Segment:
     B = sim.B
     law = sim.controllers[sim.active]
     chain = sim.chain
@@ -113,25 +148,37 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     n_D = float(law._dnorm()) if law.kind == "adaptive_integral_sliding_mode" else 1.0
     inputs = (_gains(law, B), sim.ref["q"], sim.ref["omega"], sim.plant.J, sim.plant.J_inv, f_value, d_par)
     shared = (sim.k, sim.ctrl_every or 0, LAWS[law.kind][0], _state_at(sim), n_D, A, lim, D, n_ch, f_kind, f_on,
-              f_onset, f_end, f_mask, d_kind, d_time, sim.h, float(sim.limit), sim.record_every if record else 0)
-    run = lambda m: run_kernel(sim, m, _segment, inputs, shared, (3,), n_ch, 3, _SPLIT_WORK)  # noqa: E731
-    return segment_of(sim, n, record, run)
+              f_onset, f_end, f_mask, d_kind, d_time, sim.h, float(sim.limit), rec_every)
+    m_off, m_len, m_mode, m_comp = metric_codes(stream, metric_row(sim))
+    if stream is not None:
+        acc, codes = stream.allocate(B), (sim.record_every, stream.kinds, stream.pars, m_off, m_len, m_mode, m_comp)
+    else:
+        acc, codes = np.zeros((B, 0, N_ACC)), (0, m_off, np.zeros((0, N_PAR)), m_off, m_len, m_mode, m_comp)
+    acc0 = acc.copy()
+
+    def run(m: int) -> dict:
+        acc[...] = acc0  # a rerun (every member froze early) samples the same steps again
+        return run_kernel(sim, m, _segment, inputs, shared, (3,), n_ch, 3, _SPLIT_WORK, (acc, codes))
+
+    return segment_of(sim, n, rec_every > 0, run, rec_every)
 
 
 def _segment(x, gains, q_ref, w_ref, J, J_inv, f_value, d_par, frozen, u_held, rec_x, rec_u, rec_c, rec_d, div_step,
-             div_col, n, k0, ctrl_every, law, c_at, n_D, A, lim, D, n_ch, f_kind, f_on, f_onset, f_end, f_mask,
-             d_kind, d_time, h, limit, rec_every) -> None:
+             div_col, acc, n, k0, ctrl_every, law, c_at, n_D, A, lim, D, n_ch, f_kind, f_on, f_onset, f_end, f_mask,
+             d_kind, d_time, h, limit, rec_every, metrics) -> None:
     """Call :func:`fault_tolerant_spacecraft_segment` with its one signature: C-contiguous
-    float64 arrays (the outputs are written in place and made so by the caller), boolean
-    ``frozen``, int64 index arrays, Python ints and floats (see
-    :func:`sim_core.loops.rigid_spacecraft._segment` for why one signature)."""
+    float64 arrays (the outputs and the metrics' accumulators ``acc`` are written in place
+    and made so by the caller), boolean ``frozen``, int64 index arrays, Python ints and
+    floats (see :func:`sim_core.loops.rigid_spacecraft._segment` for why one signature)."""
+    m_every, kinds, pars, m_off, m_len, m_mode, m_comp = metrics
     f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
     i64 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
     fault_tolerant_spacecraft_segment(
         x, int(n), int(k0), int(ctrl_every), int(law), i64(c_at), float(n_D), f(gains), f(q_ref), f(w_ref), f(A),
         f(lim), f(D), int(n_ch), f(J), f(J_inv), f(f_kind), f(f_on), f(f_onset), f(f_end), f(f_mask), f(f_value),
         i64(d_kind), f(d_par), f(d_time), float(h), float(limit), frozen, u_held, int(rec_every), rec_x, rec_u, rec_c,
-        rec_d, div_step, div_col)
+        rec_d, div_step, div_col, int(m_every), i64(kinds), f(pars), i64(m_off), i64(m_len), i64(m_mode), i64(m_comp),
+        acc)
 
 
 def warm() -> None:
@@ -141,10 +188,34 @@ def warm() -> None:
     e3 = np.eye(3)[None]
     _segment(x, np.ones((1, 10)), x[:, :4], np.zeros((1, 3)), e3, e3, np.zeros((1, 1, 3)), np.zeros((1, 1, 3, 3)),
              np.zeros(1, dtype=bool), np.zeros((1, 3)), np.empty((1, 1, 14)), np.empty((1, 1, 3)), np.empty((1, 1, 3)), np.empty((1, 1, 3)),
-             np.full(1, -1, dtype=np.int64), np.zeros(1, dtype=np.int64), 1, 0, 0, AISMC,
+             np.full(1, -1, dtype=np.int64), np.zeros(1, dtype=np.int64), np.zeros((1, 1, N_ACC)), 1, 0, 0, AISMC,
              np.array([7, 10, 12]), 1.0, np.eye(3), np.ones(3), np.eye(3), 3, np.zeros(1), np.zeros(1), np.zeros(1),
              np.ones(1), np.ones((1, 3)), np.zeros(1, dtype=np.int64), np.zeros((1, 2)), 0.01,
-             1e6, 1)
+             1e6, 1, (1, np.zeros(1, dtype=np.int64), np.zeros((1, N_PAR)), *(np.zeros(1, dtype=np.int64),) * 4))
+
+
+@kernel
+def _signal_row(xs, qr, u, ch, dem, n_ch, D, tq, qe, row):
+    """The signals the metrics may sample, at the step's start (stage 1, state ``xs``), into
+    ``row`` (laid out as :func:`metric_row`): the attitude error's angle and vector part, the
+    body torque ``D τ_f`` the plant takes from the actuators (``control_signals``' torque,
+    without the disturbance), the command, ω, the channels delivered and before the faults,
+    then the state. Straight-line code (see
+    :func:`sim_core.loops.rigid_spacecraft._signal_row`)."""
+    q, w = xs[0:4], xs[4:7]
+    quat_error_into(q, qr, qe)
+    row[0] = quat_angle_of(qe)
+    to_plant_into(ch, D, tq)
+    for i in range(3):
+        row[1 + i] = qe[1 + i]
+        row[4 + i] = tq[i]
+        row[7 + i] = u[i]
+        row[10 + i] = w[i]
+    for i in range(n_ch):
+        row[13 + i] = ch[i]
+        row[13 + n_ch + i] = dem[i]
+    for i in range(xs.shape[0]):
+        row[13 + 2 * n_ch + i] = xs[i]
 
 
 @kernel
@@ -214,9 +285,11 @@ def _derivative(xs, dx, u, t, cmd, cfg, P, W):
 def fault_tolerant_spacecraft_segment(x, n, k0, ctrl_every, law, c_at, n_D, gains, q_ref, w_ref, A, lim, D, n_ch, J,
                                       J_inv, f_kind, f_on, f_onset, f_end, f_mask, f_value, d_kind, d_par, d_time, h,
                                       limit, frozen, u_held, rec_every, rec_x, rec_u, rec_c, rec_d, div_step,
-                                      div_col):
-    """``n`` RK4 steps from step ``k0`` for every member of ``x`` (B, n_x), in place. Views
-    are taken outside the step loop: a slice in the loop costs more than the step's math."""
+                                      div_col, m_every, kinds, pars, m_off, m_len, m_mode, m_comp, acc):
+    """``n`` RK4 steps from step ``k0`` for every member of ``x`` (B, n_x), in place; every
+    ``m_every``-th step (0: never) each metric of ``kinds`` takes its stage-1 sample into
+    ``acc`` (:func:`sim_core.streaming_metrics.metric_sample`). Views are taken outside the
+    step loop: a slice in the loop costs more than the step's math."""
     B, NX = x.shape[0], x.shape[1]
     xs = np.empty(NX)
     xn = np.empty(NX)
@@ -226,7 +299,10 @@ def fault_tolerant_spacecraft_segment(x, n, k0, ctrl_every, law, c_at, n_D, gain
     T = (np.empty(4), np.empty(4), np.empty(4), np.empty(3), np.zeros((1, 1)), np.ones(1), np.zeros(3))
     W = (np.empty(max(n_ch, 1)), np.empty(max(n_ch, 1)), np.empty(3), np.empty(3), np.empty(3), np.empty(3),
          np.empty(4), np.zeros(3), np.zeros(3), np.empty(3), T)
-    ch, d = W[0], W[3]
+    ch, dem, d = W[0], W[1], W[3]
+    M_m = kinds.shape[0]
+    row = np.empty(13 + 2 * max(n_ch, 1) + NX)
+    qe, tq = np.empty(4), np.empty(3)
     q_at = np.zeros(1, dtype=np.int64)
     cfg = (law, c_at, n_D, n_ch)
     sampled = ctrl_every > 0
@@ -244,6 +320,11 @@ def fault_tolerant_spacecraft_segment(x, n, k0, ctrl_every, law, c_at, n_D, gain
                 ts = t + stage_state_into(xs, xb, ks, s, h)
                 _derivative(xs, ks[s], us, ts, not sampled or (s == 0 and k % ctrl_every == 0), cfg, P, W)
                 if s == 0:
+                    if m_every > 0 and k % m_every == 0:
+                        _signal_row(xs, q_ref[b], us, ch[0:n_ch], dem[0:n_ch], n_ch, D, tq, qe, row)
+                        for mm in range(M_m):
+                            y = reduce_row(row, m_off[mm], m_len[mm], m_mode[mm], m_comp[mm])
+                            metric_sample(kinds[mm], pars, acc[b], mm, y, t)
                     if rec_every > 0 and k % rec_every == 0:
                         record_into(rec_x[b, r], rec_u[b, r], rec_c[b, r], rec_d[b, r], xb, us, ch, d)
                         r += 1

@@ -40,10 +40,14 @@ def composition_reason(sim: "Simulation", laws) -> str | None:
 
 
 def run_kernel(sim: "Simulation", n: int, segment: Callable, inputs: tuple, shared: tuple, u_shape: tuple[int, ...],
-               n_ch: int, n_d: int, split_work: int) -> dict:
+               n_ch: int, n_d: int, split_work: int, metrics: tuple | None = None) -> dict:
     """``n`` steps of ``segment`` from ``sim``'s current state into new arrays (``sim`` is left
     as it was): the state, held command, frozen flags, divergences and the recordings (state,
-    command ``u_shape``, ``n_ch`` delivered channels, ``n_d`` disturbance values a step)."""
+    command ``u_shape``, ``n_ch`` delivered channels, ``n_d`` disturbance values a step).
+    A loop that samples the metrics itself passes ``metrics``: the accumulators (B, M, N_ACC)
+    that it updates in place, cut with the members, then the codes the kernel reads
+    (:func:`sim_core.loops.loop_metrics.metric_codes`); ``segment`` takes them after
+    ``div_col`` and after the recording period."""
     B = sim.B
     rec_every = shared[-1]
     R = sum(1 for k in range(sim.k, sim.k + n) if k % rec_every == 0) if rec_every else 0
@@ -56,14 +60,19 @@ def run_kernel(sim: "Simulation", n: int, segment: Callable, inputs: tuple, shar
            "rec_d": np.empty((B, R, n_d))}
     per_member = (out["x"], *inputs, out["frozen"], out["u_held"], out["rec_x"], out["rec_u"], out["rec_c"],
                   out["rec_d"], out["div_step"], out["div_col"])
-    run_split(segment, B, B * n >= split_work, per_member, (n, *shared))
+    if metrics is None:
+        run_split(segment, B, B * n >= split_work, per_member, (n, *shared))
+    else:
+        run_split(segment, B, B * n >= split_work, per_member + (metrics[0],), (n, *shared, metrics[1]))
     out["rec_u"] = out["rec_u"].reshape((B, R) + u_shape)  # the kernel writes commands flat
     return out
 
 
-def segment_of(sim: "Simulation", n: int, record: bool, run: Callable[[int], dict]) -> Segment:
+def segment_of(sim: "Simulation", n: int, record: bool, run: Callable[[int], dict], rec_every: int | None = None
+               ) -> Segment:
     """The :class:`Segment` of ``run(n)`` (see :func:`run_kernel`); with ``record``, its
-    recording steps and their stage-1 signals (:func:`recorded_aux`)."""
+    recording steps (every ``rec_every``-th, by default the metrics' rate) and their stage-1
+    signals (:func:`recorded_aux`)."""
     out = run(n)
     if out["frozen"].all() and out["div_step"].max() + 1 < sim.k + n:
         # the last running member diverged before the segment's end: the run loop stops
@@ -77,7 +86,7 @@ def segment_of(sim: "Simulation", n: int, record: bool, run: Callable[[int], dic
         return Segment(n, out["x"], out["frozen"], {"u_cmd": out["u_held"]}, diverged)
     steps = np.arange(sim.k, sim.k + n)
     return Segment(n, out["x"], out["frozen"], {"u_cmd": out["u_held"]}, diverged,
-                   steps[steps % sim.record_every == 0], recorded_aux(sim, out))
+                   steps[steps % (rec_every or sim.record_every) == 0], recorded_aux(sim, out))
 
 
 def recorded_aux(sim: "Simulation", out: dict) -> dict:
