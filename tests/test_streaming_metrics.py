@@ -237,3 +237,17 @@ def test_the_fault_tolerant_loop_samples_every_metric_itself_and_agrees_with_pyt
     for k in slow.metrics:
         np.testing.assert_allclose(got[k], slow.metrics[k], rtol=1e-12, atol=1e-14, err_msg=f"{sid} {k}")
         np.testing.assert_allclose(fast.metrics[k], slow.metrics[k], rtol=1e-12, atol=1e-14, err_msg=f"{sid} {k}")
+
+
+def test_a_segment_cut_short_by_every_member_diverging_samples_its_steps_once():
+    """When every member of a fault-tolerant batch diverges early in a segment, the segment
+    is run again up to the last divergence; the metrics the loop sampled in the first run are
+    put back first, so each step is sampled once (a double sample moves four of them)."""
+    doc = apply_overrides(read_document(catalog.resolve("hu2011/normal")),
+                          {"integrator.duration": 60.0, "integrator.step": 0.5, "integrator.record_every": 1})
+    fast = Simulation.from_document(doc, members=3, seed=5).run(record_every=2**62)
+    slow = Simulation.from_document(doc, members=3, seed=5, compiled=False).run()
+    assert fast.info["compiled"] and fast.info["python_steps"] == 0 and not slow.info["compiled"]
+    assert all(m.status == "diverged" for m in fast.members + slow.members)
+    for k in slow.metrics:
+        np.testing.assert_allclose(fast.metrics[k], slow.metrics[k], rtol=1e-12, atol=1e-14, err_msg=k)
