@@ -181,49 +181,30 @@ def test_every_loops_metrics_do_not_depend_on_what_is_kept(sid):
             np.testing.assert_allclose(r.metrics[k], full.metrics[k], rtol=0, atol=1e-12, err_msg=f"{sid} {k} {every}")
 
 
-@pytest.mark.parametrize("sid", ["hu2017/case_a", "hu2017/case_c", "hu2017/noise", "hu2017/sampled_0p1s",
-                                 "demos/spacecraft_slew"])
-def test_the_wheeled_loop_samples_every_metric_itself_and_agrees_with_python(sid):
-    """The wheeled loop (observer, wheel friction, noise, sampled control) takes every metric's
-    samples itself, the Euler-angle path included: the stream it fed alone holds the same
-    values as the Python-stepped run's, and a compiled run's metrics equal them."""
-    from sim_core.loops import wheeled_spacecraft
+WHEELED = ["hu2017/case_a", "hu2017/case_c", "hu2017/noise", "hu2017/sampled_0p1s", "demos/spacecraft_slew"]
+FAULT_TOLERANT = ["hu2011/normal", "hu2011/stuck_case_i", "hu2011/outage", "mehrabian2015/single_sc"]
 
+
+@pytest.mark.parametrize("sid, loop_name", [(s, "wheeled_spacecraft") for s in WHEELED]
+                         + [(s, "fault_tolerant_spacecraft") for s in FAULT_TOLERANT])
+def test_a_loop_samples_every_metric_itself_and_agrees_with_python(sid, loop_name):
+    """The wheeled loop (observer, wheel friction, noise, sampled control; hu2017's
+    Euler-angle path) and the loop of the spacecraft under faults (AISMC with its adaptive
+    states, thrusters stuck or out from 5 s, the bounded law of seed-003; the law's states
+    among the metrics) take every metric's samples themselves: the stream the loop fed alone
+    holds the same values as the Python-stepped run's, and a compiled run's metrics equal
+    them."""
+    import importlib
+
+    expected = importlib.import_module(f"sim_core.loops.{loop_name}")
     doc = apply_overrides(read_document(catalog.resolve(sid)), {"integrator.duration": 12.0})
     sim = Simulation.from_document(doc, members=3, seed=5)
     stream = MetricStream(sim.scenario.metrics, 0.0, sim.n_steps * sim.h)
     loop, why = compiled_loop.coverage(sim)
-    assert why is None and loop is wheeled_spacecraft and compiled_loop.metrics_in_loop(loop, sim, stream)
-    assert stream.paths or sid.startswith("demos")  # hu2017's Euler-angle path is among them
+    assert why is None and loop is expected and compiled_loop.metrics_in_loop(loop, sim, stream)
+    if sid.startswith("hu2017"):
+        assert stream.paths  # hu2017's Euler-angle path is among them
     # the loop alone feeds this stream: every step of the run, then its final sample from numpy
-    seg = compiled_loop.advance_with_metrics(loop, sim, sim.n_steps, 2**62, stream)
-    assert list(seg.steps) == [0]  # it kept only the first step's signals
-    sim._apply(seg)
-    with np.errstate(all="ignore"):
-        stream.feed(np.array([sim.t]), {k: v[:, None] for k, v in sim.signals_now().items()})
-    got = stream.values()
-    slow = Simulation.from_document(doc, members=3, seed=5, compiled=False).run()
-    fast = Simulation.from_document(doc, members=3, seed=5).run(record_every=2**62)
-    assert fast.info["compiled"] and not slow.info["compiled"]
-    assert any(np.all(np.isfinite(v)) and np.any(v != 0) for v in got.values())  # they measured something
-    for k in slow.metrics:
-        np.testing.assert_allclose(got[k], slow.metrics[k], rtol=1e-12, atol=1e-14, err_msg=f"{sid} {k}")
-        np.testing.assert_allclose(fast.metrics[k], slow.metrics[k], rtol=1e-12, atol=1e-14, err_msg=f"{sid} {k}")
-
-
-@pytest.mark.parametrize("sid", ["hu2011/normal", "hu2011/stuck_case_i", "hu2011/outage", "mehrabian2015/single_sc"])
-def test_the_fault_tolerant_loop_samples_every_metric_itself_and_agrees_with_python(sid):
-    """The loop of the spacecraft under faults (AISMC with its adaptive states, thrusters
-    stuck or out from 5 s, the bounded law of seed-003) takes every metric's samples itself,
-    the law's states included: the stream it fed alone holds the same values as the
-    Python-stepped run's, and a compiled run's metrics equal them."""
-    from sim_core.loops import fault_tolerant_spacecraft
-
-    doc = apply_overrides(read_document(catalog.resolve(sid)), {"integrator.duration": 12.0})
-    sim = Simulation.from_document(doc, members=3, seed=5)
-    stream = MetricStream(sim.scenario.metrics, 0.0, sim.n_steps * sim.h)
-    loop, why = compiled_loop.coverage(sim)
-    assert why is None and loop is fault_tolerant_spacecraft and compiled_loop.metrics_in_loop(loop, sim, stream)
     seg = compiled_loop.advance_with_metrics(loop, sim, sim.n_steps, 2**62, stream)
     assert list(seg.steps) == [0]  # it kept only the first step's signals
     sim._apply(seg)

@@ -46,10 +46,9 @@ from sim_core.controllers.quaternion_pid import quaternion_pid_into
 from sim_core.controllers.tayebi_standin import abdessameud_tayebi_into
 from sim_core.disturbances.time_functions import disturbance_into
 from sim_core.math.compiled import entry, kernel
-from sim_core.math.quaternion import quat_angle_of, quat_error_into
 from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
 from sim_core.loops import Segment
-from sim_core.loops.loop_metrics import in_loop, metric_codes, reduce_row
+from sim_core.loops.loop_metrics import attitude_row_into, in_loop, metric_codes, reduce_row
 from sim_core.loops.rk4_steps import faults_on_into, record_into, stage_state_into, step_end
 from sim_core.loops.segment_runs import composition_reason, run_kernel, segment_of
 from sim_core.streaming_metrics import N_ACC, N_PAR, MetricStream, metric_sample
@@ -197,22 +196,13 @@ def warm() -> None:
 @kernel
 def _signal_row(xs, qr, u, ch, dem, n_ch, D, tq, qe, row):
     """The signals the metrics may sample, at the step's start (stage 1, state ``xs``), into
-    ``row`` (laid out as :func:`metric_row`): the attitude error's angle and vector part, the
-    body torque ``D τ_f`` the plant takes from the actuators (``control_signals``' torque,
-    without the disturbance), the command, ω, the channels delivered and before the faults,
-    then the state. Straight-line code (see
-    :func:`sim_core.loops.rigid_spacecraft._signal_row`)."""
-    q, w = xs[0:4], xs[4:7]
-    quat_error_into(q, qr, qe)
-    row[0] = quat_angle_of(qe)
+    ``row`` (laid out as :func:`metric_row`): the head of
+    :func:`~sim_core.loops.loop_metrics.attitude_row_into` with the body torque ``D τ_f`` the
+    plant takes from the actuators (``control_signals``' torque, without the disturbance) and
+    the delivered channels, then the channels before the faults and the state."""
     to_plant_into(ch, D, tq)
-    for i in range(3):
-        row[1 + i] = qe[1 + i]
-        row[4 + i] = tq[i]
-        row[7 + i] = u[i]
-        row[10 + i] = w[i]
+    attitude_row_into(xs[0:4], xs[4:7], qr, u, ch, n_ch, tq, qe, row)
     for i in range(n_ch):
-        row[13 + i] = ch[i]
         row[13 + n_ch + i] = dem[i]
     for i in range(xs.shape[0]):
         row[13 + 2 * n_ch + i] = xs[i]

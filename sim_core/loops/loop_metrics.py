@@ -13,6 +13,7 @@ from typing import Mapping
 import numpy as np
 
 from sim_core.math.compiled import kernel
+from sim_core.math.quaternion import quat_angle_of, quat_error_into
 from sim_core.streaming_metrics import MetricStream
 
 #: how a metric reduces its signal to a number per sample: norm, max |c|, component, |component|
@@ -61,3 +62,21 @@ def reduce_row(row, off, m, mode, comp) -> float:
         else:
             y += a * a
     return y if mode == MAX_ABS else np.sqrt(y)
+
+
+@kernel
+def attitude_row_into(q, w, qr, u, ch, n_ch, tau, qe, row) -> None:
+    """The head of a spacecraft loop's signal row, at a step's start: the attitude error's
+    angle (``row[0]``) and vector part (1-3) against ``qr`` (``qe``: scratch), the body
+    torque ``tau`` (4-6), the command ``u`` (7-9), ω (10-12) and the ``n_ch`` channels ``ch``
+    (13 on). Straight-line code: picking arrays under branches makes numba keep reference
+    counts on every use, which cost more than computing all of them."""
+    quat_error_into(q, qr, qe)
+    row[0] = quat_angle_of(qe)
+    for i in range(3):
+        row[1 + i] = qe[1 + i]
+        row[4 + i] = tau[i]
+        row[7 + i] = u[i]
+        row[10 + i] = w[i]
+    for i in range(n_ch):
+        row[13 + i] = ch[i]

@@ -35,11 +35,11 @@ from sim_core.controllers.mrp_feedback import mrp_feedback_into
 from sim_core.controllers.quaternion_pd import quaternion_pd_into
 from sim_core.math.compiled import entry, kernel
 from sim_core.math.functions import clip_scalar
-from sim_core.math.quaternion import quat_angle_of, quat_error_into, quat_normalize_into
+from sim_core.math.quaternion import quat_normalize_into
 from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
 from sim_core.loops import Segment
 from sim_core.loops.divergence import first_out_of_range
-from sim_core.loops.loop_metrics import in_loop, metric_codes, reduce_row
+from sim_core.loops.loop_metrics import attitude_row_into, in_loop, metric_codes, reduce_row
 from sim_core.loops.member_split import run_split
 from sim_core.streaming_metrics import N_ACC, N_PAR, MetricStream, metric_sample
 
@@ -80,7 +80,7 @@ def not_covered(sim: "Simulation") -> str | None:
 
 def metric_row(n_ch: int) -> dict[str, tuple[int, int]]:
     """The signals the loop computes itself for in-loop metrics: where each sits in its
-    signal row (:func:`_signal_row`), offset and length."""
+    signal row (:func:`~sim_core.loops.loop_metrics.attitude_row_into`), offset and length."""
     return {"attitude_error_angle": (0, 1), "attitude_error_vector": (1, 3), "torque": (4, 3), "command": (7, 3),
             "omega": (10, 3), "actuator_output": (13, n_ch), "actuator_before_faults": (13, n_ch)}
 
@@ -214,22 +214,6 @@ def _derivative(q, w, u, A, lim, D, n_ch, J, J_inv, ch, tau, zero3, dq, dw):
     rigid_body_derivative_into(q, w, tau, zero3, J, J_inv, dq, dw)
 
 
-@kernel
-def _signal_row(q, w, qr, u, ch, n_ch, tau, qe, row):
-    """The signals the metrics may sample, at the step's start, into ``row`` (laid out as
-    :func:`metric_row`). Straight-line code: picking arrays under branches makes numba keep
-    reference counts on every use, which cost more than computing all of them."""
-    quat_error_into(q, qr, qe)
-    row[0] = quat_angle_of(qe)
-    for i in range(3):
-        row[1 + i] = qe[1 + i]
-        row[4 + i] = tau[i]
-        row[7 + i] = u[i]
-        row[10 + i] = w[i]
-    for i in range(n_ch):
-        row[13 + i] = ch[i]
-
-
 @entry
 def rigid_spacecraft_segment(x, n, k0, ctrl_every, law, gains, q_ref, w_ref, A, lim, D, n_ch, J, J_inv, h,
                              limit, frozen, u_held, rec_every, rec_x, rec_u, div_step, div_col, m_every, kinds,
@@ -287,7 +271,7 @@ def rigid_spacecraft_segment(x, n, k0, ctrl_every, law, gains, q_ref, w_ref, A, 
             # the channels and torque the metrics sample
             _derivative(q_b, w_b, ub, A, lim, D, n_ch, Jb, Jib, ch, tau, zero3, k1q, k1w)
             if sample:
-                _signal_row(q_b, w_b, qr, ub, ch, n_ch, tau, qe, row)
+                attitude_row_into(q_b, w_b, qr, ub, ch, n_ch, tau, qe, row)
                 for m in range(M):
                     y = reduce_row(row, m_off[m], m_len[m], m_mode[m], m_comp[m])
                     metric_sample(kinds[m], pars, accb, m, y, k * h)

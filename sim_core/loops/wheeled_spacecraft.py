@@ -46,13 +46,13 @@ from sim_core.disturbances.time_functions import disturbance_into
 from sim_core.math.compiled import entry, kernel
 from sim_core.math.functions import clip_scalar, matvec_into
 from sim_core.math.euler import euler321_into
-from sim_core.math.quaternion import quat_angle_of, quat_error_into, quat_normalize_into
+from sim_core.math.quaternion import quat_error_into, quat_normalize_into
 from sim_core.observers.finite_time_velocity import injection_into, observer_derivative_into
 from sim_core.observers.ref23_standin import ref23_observer_derivative_into, ref23_rate_into
 from sim_core.plants.rigid_spacecraft import wheel_momentum_into, wheeled_body_derivative_into
 from sim_core.loops import Segment
 from sim_core.loops.divergence import first_out_of_range
-from sim_core.loops.loop_metrics import in_loop, metric_codes, reduce_row
+from sim_core.loops.loop_metrics import attitude_row_into, in_loop, metric_codes, reduce_row
 from sim_core.loops.member_split import run_split
 from sim_core.loops.switch_state_inputs import per_switch_state
 from sim_core.sensors.attitude_noise import attitude_noise_into
@@ -186,9 +186,9 @@ def metric_row(n_ch: int, observer: bool) -> dict[str, tuple[int, int]]:
     signal row (:func:`_signal_row`), offset and length (the rate estimate's error only with
     an observer)."""
     row = {"attitude_error_angle": (0, 1), "attitude_error_vector": (1, 3), "torque": (4, 3), "command": (7, 3),
-           "omega": (10, 3), "actuator_output": (16, n_ch), "actuator_before_faults": (16, n_ch)}
+           "omega": (10, 3), "actuator_output": (13, n_ch), "actuator_before_faults": (13, n_ch)}
     if observer:
-        row["omega_error"] = (13, 3)
+        row["omega_error"] = (13 + n_ch, 3)
     return row
 
 
@@ -390,24 +390,15 @@ def _derivative(X, K, qm, u, t, cfg, P, S):
 
 
 @kernel
-def _signal_row(q, w, qr, us, tau, n_ch, u_p, G, w_est, qe, row):
+def _signal_row(q, w, qr, us, tau, n_ch, u_p, G, w_est, qe, tb, row):
     """The signals the metrics may sample, at the step's start (stage 1), into ``row`` (laid
-    out as :func:`metric_row`): the attitude error's angle and vector part, the body torque
-    ``G u_p``, the command, ω, ω - ω̂ and the delivered channels. Straight-line code (see
-    :func:`sim_core.loops.rigid_spacecraft._signal_row`)."""
-    quat_error_into(q, qr, qe)
-    row[0] = quat_angle_of(qe)
+    out as :func:`metric_row`): the head of
+    :func:`~sim_core.loops.loop_metrics.attitude_row_into` with the body torque ``G u_p``
+    (into ``tb``) and the delivered channels ``tau``, then ω - ω̂."""
+    matvec_into(G, u_p, tb)
+    attitude_row_into(q, w, qr, us, tau, n_ch, tb, qe, row)
     for i in range(3):
-        row[1 + i] = qe[1 + i]
-        s = 0.0
-        for j in range(G.shape[1]):
-            s += G[i, j] * u_p[j]
-        row[4 + i] = s
-        row[7 + i] = us[i]
-        row[10 + i] = w[i]
-        row[13 + i] = w[i] - w_est[i]
-    for i in range(n_ch):
-        row[16 + i] = tau[i]
+        row[13 + n_ch + i] = w[i] - w_est[i]
 
 
 @kernel
@@ -456,6 +447,7 @@ def wheeled_spacecraft_segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w
     tau_s, u_p = S[4], S[5]
     M_m, P_m = kinds.shape[0], p_acc.shape[1]
     row = np.empty(16 + max(n_ch, 1))
+    tb_m = np.empty(3)
     qe = np.empty(4)
     e3 = np.empty(3)
     nolag = np.empty(0)
@@ -495,7 +487,7 @@ def wheeled_spacecraft_segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w
                 ts = t if s == 0 else (t + half if s < 3 else t + h)
                 _stage(X, KS[s], ts, cont or (s == 0 and k % ctrl_every == 0), nu, us, w_c, inj_c, qm, cfg, P, S)
                 if s == 0 and m_every > 0 and k % m_every == 0:
-                    _signal_row(X[0], X[1], q_ref[b], us, tau_s, n_ch, u_p, G, w_est, qe, row)
+                    _signal_row(X[0], X[1], q_ref[b], us, tau_s, n_ch, u_p, G, w_est, qe, tb_m, row)
                     for mm in range(M_m):
                         y = reduce_row(row, m_off[mm], m_len[mm], m_mode[mm], m_comp[mm])
                         metric_sample(kinds[mm], pars, acc[b], mm, y, t)
