@@ -26,10 +26,22 @@ Euler-angle path with each difference unwrapped as ``np.unwrap`` corrects it (a 
 taken modulo 2π). So a run's memory does not grow with its samples for them (hu2017's
 ``euler_path`` used to keep every member's quaternion at every step until the end).
 
-Overshoot and crossing need the whole series (the side a component approaches zero from is
-that of its first departure beyond 1e-6 of its largest magnitude, which is known only at
-the end): their signal is kept at the metric rate and evaluated at the end
-(:func:`whole_series_signals` names them, for the memory a run reserves).
+Overshoot and crossing stream too (:func:`excursion_sample`), although the side a component
+approaches zero from is that of its first sample beyond 1e-6 of its largest magnitude, which
+is known only at the end. That first sample is a record of the running maximum ``max|x|``
+(the first one above the final threshold), so each component keeps its records, merged into
+runs of one sign, and drops a run once it is below 1e-6 of the running maximum (it can
+never be the first departure then). At the end the side is that of the first run above
+1e-6 of the largest magnitude, and the excursion past zero ``max(0, max_t(-s x))`` is
+``max(0, -min x)`` or ``max(0, max x)``. Ours: at most :data:`RUNS` runs are kept; a
+component whose running maximum changed sign more often than that within 1e-6 of its final
+value (an oscillation growing to the end, not a response settling) drops its oldest runs,
+and if one of those could still have been the first departure its value is ``nan``
+instead of a guess. No bundled scenario comes near it.
+
+A metric kind that fits none of these would keep its signal at the metric rate and be
+evaluated at the end (:func:`whole_series_signals` names such signals, for the memory a run
+reserves); no bundled kind does.
 """
 
 from __future__ import annotations
@@ -51,6 +63,16 @@ N_ACC = 6
 PATHS = {"path_length": False, "euler_path_length": True}
 #: per-metric parameters: threshold, until (energy/effort), window start
 N_PAR = 3
+#: metric kinds that stream as excursions past zero, by their code
+OVERSHOOT, CROSSING = range(2)
+EXCURSIONS = {"overshoot": OVERSHOOT, "crossing": CROSSING}
+#: sign runs of the running maximum an excursion keeps per component (:func:`excursion_sample`)
+RUNS = 8
+#: an excursion's accumulators per component: samples, |x(0)|, max x, min x, max |x|, runs
+#: kept, largest run dropped for lack of room, a non-finite sample seen; then the runs'
+#: magnitudes and their signs (RUNS each)
+N_EXC = 8 + 2 * RUNS
+_MAG, _SIGN = 8, 8 + RUNS
 
 
 @kernel
@@ -143,6 +165,97 @@ def path_sample(wrap, a, x):
     a[1] += 1.0
 
 
+@kernel
+def excursion_sample(a, x):
+    """Update one component's excursion accumulators ``a`` (:data:`N_EXC`) with the sample
+    ``x``: its extremes, and, when ``|x|`` is a new running maximum, the sign runs of those
+    records (a record of the run's sign grows it; one of the other sign starts a run, after
+    the runs below 1e-6 of the new maximum are dropped, and the oldest run when all
+    :data:`RUNS` are in use)."""
+    ax = abs(x)
+    if a[0] == 0.0:
+        a[1] = ax
+        a[2] = x
+        a[3] = x
+    a[0] += 1.0
+    if not np.isfinite(x):
+        a[7] = 1.0
+        return
+    a[2] = max(a[2], x)
+    a[3] = min(a[3], x)
+    if ax > a[4]:
+        a[4] = ax
+        s = 1.0 if x > 0.0 else -1.0
+        n = int(a[5])
+        if n > 0 and a[_SIGN + n - 1] == s:
+            a[_MAG + n - 1] = ax
+            return
+        floor = max(1e-6 * ax, 1e-300)
+        drop = 0
+        while drop < n and a[_MAG + drop] <= floor:
+            drop += 1
+        if drop == 0 and n == RUNS:
+            a[6] = max(a[6], a[_MAG])
+            drop = 1
+        for i in range(n - drop):
+            a[_MAG + i] = a[_MAG + i + drop]
+            a[_SIGN + i] = a[_SIGN + i + drop]
+        n -= drop
+        a[_MAG + n] = ax
+        a[_SIGN + n] = s
+        a[5] = n + 1
+
+
+@kernel
+def excursion_of(a) -> float:
+    """One component's excursion past zero against the side it approaches from
+    (:func:`sim_core.metrics.crossing`'s per component), from its accumulators: the side of
+    the first run above ``max(1e-6 max|x|, 1e-300)``; ``nan`` after a non-finite sample, or
+    when a run dropped for lack of room could have been that first one."""
+    if a[7] > 0.0:
+        return np.nan
+    thr = max(1e-6 * a[4], 1e-300)
+    if a[6] > thr:
+        return np.nan
+    side = 0.0
+    for i in range(int(a[5])):
+        if a[_MAG + i] > thr:
+            side = a[_SIGN + i]
+            break
+    if side > 0.0:
+        return max(-a[3], 0.0)
+    if side < 0.0:
+        return max(a[2], 0.0)
+    return 0.0
+
+
+@entry
+def _feed_excursion_block(acc, X):
+    """Samples ``X`` (B, R, C) into ``acc`` (B, C, N_EXC)."""
+    for b in range(X.shape[0]):
+        for r in range(X.shape[1]):
+            for c in range(X.shape[2]):
+                excursion_sample(acc[b, c], X[b, r, c])
+
+
+@entry
+def _excursion_values(code, acc, out):
+    """Each member's overshoot (``code`` :data:`OVERSHOOT`: the excursion over ``|x(0)|``,
+    0 where ``|x(0)| <= 1e-12``) or crossing, worst component (``nan`` if any is)."""
+    for b in range(acc.shape[0]):
+        v = -np.inf
+        for c in range(acc.shape[1]):
+            e = excursion_of(acc[b, c])
+            if code == OVERSHOOT:
+                mag = acc[b, c, 1]
+                e = e / mag if mag > 1e-12 else 0.0
+            if e != e:
+                v = e
+                break
+            v = max(v, e)
+        out[b] = v
+
+
 @entry
 def _feed_path_block(wrap, acc, X):
     """Samples ``X`` (B, R, E, n) into ``acc`` (B, E, 2 + n), ``E`` paths a member."""
@@ -186,12 +299,15 @@ def warm() -> None:
     _feed(kinds, np.zeros((1, N_PAR)), acc, np.zeros((1, 1, 1)), np.zeros(1))
     _values(kinds, acc, np.zeros((1, 1)))
     _feed_path(True, np.zeros((1, 1, 5)), np.zeros((1, 1, 1, 3)))
+    exc = np.zeros((1, 1, N_EXC))
+    _feed_excursion_block(exc, np.zeros((1, 1, 1)))
+    _excursion_values(OVERSHOOT, exc, np.zeros(1))
 
 
 def whole_series_signals(metrics: Sequence) -> set[str]:
     """The signals that a run keeps at the metrics' rate to the end, for metrics that need
     the whole series (neither sampled nor paths)."""
-    return {m.signal for m in metrics if m.kind not in STREAMED and m.kind not in PATHS}
+    return {m.signal for m in metrics if m.kind not in STREAMED and m.kind not in PATHS and m.kind not in EXCURSIONS}
 
 
 class MetricStream:
@@ -201,7 +317,9 @@ class MetricStream:
         self.metrics = list(metrics)
         self.streamed = [m for m in self.metrics if m.kind in STREAMED]
         self.paths = [m for m in self.metrics if m.kind in PATHS]
-        self.whole = [m for m in self.metrics if m.kind not in STREAMED and m.kind not in PATHS]
+        self.excursions = [m for m in self.metrics if m.kind in EXCURSIONS]
+        self.whole = [m for m in self.metrics
+                      if m.kind not in STREAMED and m.kind not in PATHS and m.kind not in EXCURSIONS]
         self.kinds = np.array([STREAMED[m.kind] for m in self.streamed], dtype=np.int64)
         self.pars = np.zeros((len(self.streamed), N_PAR))
         span = t_last - t_first
@@ -217,6 +335,8 @@ class MetricStream:
         #: per path metric: its accumulators (B, E, 2 + n) and the shape of its value
         self._paths: dict[str, tuple[np.ndarray, tuple[int, ...]]] = {}
         self._path_block: np.ndarray | None = None
+        #: per excursion metric: its accumulators (B, C, N_EXC), one row per component
+        self._excursions: dict[str, np.ndarray] = {}
         self._series: dict[str, list[np.ndarray]] = {m.signal: [] for m in self.whole}
         self._t: list[np.ndarray] = []
 
@@ -254,6 +374,8 @@ class MetricStream:
             _feed(self.kinds, self.pars, self.allocate(B), Y, t)
         for m in self.paths:
             self._feed_one_path(m, signals[m.signal])
+        for m in self.excursions:
+            self._feed_one_excursion(m, signals[m.signal])
         for name in self._series:
             self._series[name].append(signals[name])
         if self.whole:
@@ -268,6 +390,11 @@ class MetricStream:
         for m in self.paths:
             acc, shape = self._paths[m.name]
             out[m.name] = acc[..., 0].reshape(shape)
+        for m in self.excursions:
+            acc = self._excursions[m.name]
+            v = np.empty(acc.shape[0])
+            _excursion_values(EXCURSIONS[m.kind], acc, v)
+            out[m.name] = v
         if self.whole:
             t = np.concatenate(self._t)
             sig = {k: np.concatenate(v, axis=1) for k, v in self._series.items()}
@@ -293,6 +420,19 @@ class MetricStream:
         _feed_path(PATHS[m.kind], work, X)
         if work is not acc:
             acc[...] = work
+
+
+    def _feed_one_excursion(self, m, x: np.ndarray) -> None:
+        """A block of an excursion metric's signal (B, R, ...), its agent and component chosen
+        as :func:`sim_core.metrics.evaluate` chooses them, each remaining component apart."""
+        if m.agent is not None:
+            x = x[:, :, m.agent]
+        if m.component is not None:
+            x = x[..., m.component]
+        X = np.ascontiguousarray(x.reshape(x.shape[0], x.shape[1], -1), dtype=np.float64)
+        if m.name not in self._excursions:
+            self._excursions[m.name] = np.zeros((X.shape[0], X.shape[2], N_EXC))
+        _feed_excursion_block(self._excursions[m.name], X)
 
 
 def _series(metric, x: np.ndarray) -> np.ndarray:

@@ -97,6 +97,72 @@ def test_paths_stream_with_angles_unwrapped_as_numpy_and_keep_no_series():
         np.stack([yaw[0], pitch[0], np.zeros(T)], -1), axis=0), axis=-1)), rel=1e-9)  # the unwrapped path itself
 
 
+EXCURSIONS = [
+    Metric(name="overshoot", kind="overshoot", signal="x"),
+    Metric(name="crossing", kind="crossing", signal="x"),
+    Metric(name="crossing_c", kind="crossing", signal="x", component=2),
+    Metric(name="crossing_agent", kind="crossing", signal="p", agent=1),
+]
+
+
+def _departures(T: int) -> np.ndarray:
+    """Components of (8, T, 3) that try the side rule of overshoot and crossing (the side of
+    the first sample beyond 1e-6 of the largest magnitude)."""
+    t = np.linspace(0.0, 6.0, T)
+    x = np.zeros((8, T, 3))
+    decay = np.exp(-t) * np.cos(3.0 * t)
+    x[0] = np.stack([2.0 * decay, -0.5 * decay, 0.1 * np.exp(-2 * t)], -1)  # from either side
+    x[1, :, 0] = 1e-19 * (-1.0) ** np.arange(T) * (1 + np.arange(T))  # growing rounding-level chatter ...
+    x[1, 40:, 0] = -np.sin(t[40:] - t[40]) * np.exp(-(t[40:] - t[40]))  # ... then a departure below zero
+    x[1, :, 1] = np.where(t < 1.0, 1e-9, -3e4 * np.sin(2.0 * (t - 1.0)) * np.exp(-(t - 1.0)))  # 1e-9 is under 1e-6 max
+    x[2, :, 2] = 1e-305 * (-1.0) ** np.arange(T) * (1 + np.arange(T))  # below the 1e-300 floor throughout
+    x[3, 10:] = 1.0 - np.exp(-t[10:, None] * np.array([1.0, 2.0, 3.0]))  # starts at zero, never crosses
+    x[4] = decay[:, None] * np.array([1.0, -1.0, 0.3])
+    x[4, 30:, 1] = np.nan  # a diverged member
+    x[5] = decay[:, None] * np.array([1.0, 1.0, 1.0])
+    x[5, 25, 0] = np.inf
+    # more sign changes of the running maximum than the stream keeps, all within 1e-6 of the
+    # final maximum: the first departure (below zero) is dropped, so the value is nan, not a guess
+    x[6, :, 0] = -((-1.0) ** np.arange(T)) * (1.0 + 0.01 * np.arange(T))
+    x[7] = 0.0  # never leaves zero
+    return x
+
+
+def test_overshoot_and_crossing_stream_as_the_whole_series_gives_them_and_keep_no_series():
+    """The excursions past zero stream: whatever the blocks, each component's sign runs of its
+    running maximum give the side of its first departure beyond 1e-6 of its largest magnitude,
+    and the values equal evaluating the whole series, except where that departure was one of
+    the runs the stream had no room for (nan); the stream keeps no series."""
+    from sim_core.streaming_metrics import RUNS
+
+    T = 120
+    t = np.linspace(0.0, 6.0, T)
+    x = _departures(T)
+    p = np.stack([x[:, :, ::-1], -x], axis=2)  # two agents
+    sig = {"x": x, "p": p}
+    with np.errstate(invalid="ignore"):  # numpy's side times an infinite sample
+        whole = {m.name: evaluate(m, t, sig) for m in EXCURSIONS}
+    # the data exercise the rule: an approach from below, a start under the threshold, overflow
+    assert whole["crossing"][1] > 0.3 and whole["crossing"][6] > 1.0 and np.isfinite(whole["crossing"][6])
+    assert np.sign(x[6, 0, 0]) < 0 and (np.diff(np.sign(x[6, :, 0])) != 0).sum() > RUNS
+    assert (np.diff(np.sign(x[1, :40, 0])) != 0).sum() > RUNS  # the chatter fills the runs before it is dropped
+    assert np.isnan(whole["crossing"][4]) and np.isnan(whole["crossing"][5]) and whole["crossing"][7] == 0.0
+    expected = {k: v.copy() for k, v in whole.items()}
+    for name in ("overshoot", "crossing", "crossing_agent"):  # the metrics that see member 6's first component
+        expected[name][6] = np.nan
+    for cuts in ([T], [1] * T, [7, 1, 60, 52]):
+        stream = MetricStream(EXCURSIONS, t[0], t[-1])
+        assert stream.whole == [] and len(stream.excursions) == 4
+        i = 0
+        for n in cuts:
+            stream.feed(t[i:i + n], {k: v[:, i:i + n] for k, v in sig.items()})
+            i += n
+        assert all(len(v) == 0 for v in stream._series.values()) and stream._t == []
+        got = stream.values()
+        for m in EXCURSIONS:
+            np.testing.assert_array_equal(got[m.name], expected[m.name], err_msg=f"{m.name} {cuts}")
+
+
 @pytest.fixture
 def peer(scenario_doc):
     return apply_overrides(scenario_doc("peers/basilisk_mrp_feedback"), {

@@ -23,8 +23,9 @@ NORM, MAX_ABS, COMPONENT, ABS_COMPONENT = range(4)
 def in_loop(stream: MetricStream, row: Mapping[str, tuple[int, int]], euler_paths: bool = False) -> bool:
     """Whether a loop whose row holds the signals ``row`` samples every metric of ``stream``
     itself (no agent picked, nothing needing the whole series; an Euler-angle path of the
-    attitude ``q`` when the loop takes ``euler_paths``)."""
-    if stream.whole:
+    attitude ``q`` when the loop takes ``euler_paths``; no overshoot or crossing, which the
+    run feeds from its recorded blocks)."""
+    if stream.whole or stream.excursions:
         return False
     if any(not (euler_paths and m.kind == "euler_path_length" and m.signal == "q" and m.agent is None)
            for m in stream.paths):
