@@ -306,7 +306,7 @@ def warm() -> None:
 
 def whole_series_signals(metrics: Sequence) -> set[str]:
     """The signals that a run keeps at the metrics' rate to the end, for metrics that need
-    the whole series (neither sampled nor paths)."""
+    the whole series (none of the sampled, path or excursion kinds; no bundled kind)."""
     return {m.signal for m in metrics if m.kind not in STREAMED and m.kind not in PATHS and m.kind not in EXCURSIONS}
 
 

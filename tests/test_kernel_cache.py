@@ -53,16 +53,45 @@ def _kernel_dirs(cache_home: Path) -> list[Path]:
     return [p for p in (cache_home / "attitude-lab" / "kernels").iterdir() if p.is_dir() and ".aside-" not in p.name]
 
 
-def test_concurrent_cold_starts_all_succeed(tmp_path):
-    """An empty cache, four processes at the same moment, then two more (one of them a
-    scenario of another loop). Races of the same kind run in other tests: two processes
-    building two loops at once (test_two_loops_built_at_once_leave_the_cache_sealed), and
-    twenty jobs on a cold server (tests/server/test_cold_start.py)."""
+@pytest.fixture(scope="module")
+def cold_starts(tmp_path_factory):
+    """Four ``attlab run`` processes started at the same moment on an empty cache: the cache
+    folder they built in, and each one's exit code, output and error stream."""
+    home = tmp_path_factory.mktemp("cold")
+    procs = [_start(PEER, _env(home)) for _ in range(4)]
+    runs = []
+    for p in procs:
+        out, err = p.communicate(timeout=600)
+        runs.append((p.returncode, out, err))
+    return home, runs
+
+
+def _assert_ran(runs) -> None:
+    for i, (rc, out, err) in enumerate(runs):
+        assert rc == 0, f"process {i}: exit {rc}\n{err[-2000:]}"
+        _assert_peer(json.loads(out), f"process {i}")
+
+
+@pytest.fixture(scope="module")
+def sealed_cache(cold_starts):
+    """The cache the four cold starts built (the core and the rigid-spacecraft loop), copied
+    fresh into each test that spoils it."""
+    home, runs = cold_starts
+    _assert_ran(runs)
+    return home
+
+
+def test_concurrent_cold_starts_all_succeed(cold_starts, tmp_path):
+    """An empty cache, four processes at the same moment (:func:`cold_starts`), then two more
+    (one of them a scenario of another loop) on a copy of what they built. Races of the same
+    kind run in other tests: two processes building two loops at once
+    (test_two_loops_built_at_once_leave_the_cache_sealed), and twenty jobs on a cold server
+    (tests/server/test_cold_start.py)."""
+    built, runs = cold_starts
+    _assert_ran(runs)
     home = tmp_path / "home"
+    shutil.copytree(built, home)
     env = _env(home)
-    first = [_start(PEER, env) for _ in range(4)]
-    for i, p in enumerate(first):
-        _assert_peer(_finish(p, f"process {i}")["summary"], f"process {i}")
     then = [_start(PEER, env), _start("demos/quadrotor_step", env)]
     _assert_peer(_finish(then[0], "later peer")["summary"], "later peer")
     assert _finish(then[1], "quadrotor")["summary"]["status"] == "done"
@@ -71,13 +100,6 @@ def test_concurrent_cold_starts_all_succeed(tmp_path):
     assert (d / "MANIFEST.json").exists() and any(d.rglob("*.nbi"))
     assert not (ROOT / ".numba_cache").exists()
 
-
-@pytest.fixture(scope="module")
-def sealed_cache(tmp_path_factory):
-    """A cache built once by a real run, copied fresh into each test that spoils it."""
-    home = tmp_path_factory.mktemp("sealed")
-    _assert_peer(_finish(_start(PEER, _env(home)), "building run")["summary"], "building run")
-    return home
 
 
 def _copy_of(sealed: Path, dest: Path) -> Path:
