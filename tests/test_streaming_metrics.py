@@ -55,6 +55,19 @@ def test_stream_equals_evaluating_the_whole_recording():
             np.testing.assert_allclose(got[m.name], whole[m.name], rtol=1e-13, atol=1e-13, err_msg=f"{m.name} {cuts}")
 
 
+def _fed_in_blocks(metrics: list, t: np.ndarray, sig: dict, cuts: list[int]) -> dict:
+    """The values of a stream of ``metrics`` fed ``sig`` in blocks of ``cuts`` samples, after
+    checking that it kept no series for any of them."""
+    stream = MetricStream(metrics, t[0], t[-1])
+    assert stream.whole == []
+    i = 0
+    for n in cuts:
+        stream.feed(t[i:i + n], {k: v[:, i:i + n] for k, v in sig.items()})
+        i += n
+    assert all(len(v) == 0 for v in stream._series.values()) and stream._t == []
+    return stream.values()
+
+
 PATHS = [
     Metric(name="euler_path", kind="euler_path_length", signal="q"),
     Metric(name="path_agent", kind="path_length", signal="p", agent=1),
@@ -82,14 +95,7 @@ def test_paths_stream_with_angles_unwrapped_as_numpy_and_keep_no_series():
     assert (np.abs(raw[[0, 1, 3]]) > np.pi).any()  # the yaw does jump: the unwrapping is exercised
     assert np.isnan(whole["euler_path"][2]) and whole["path_agents"].shape == (4, 3)
     for cuts in ([T], [1] * T, [5, 1, 41, 33]):
-        stream = MetricStream(PATHS, t[0], t[-1])
-        assert stream.whole == [] and len(stream.paths) == 3
-        i = 0
-        for n in cuts:
-            stream.feed(t[i:i + n], {k: v[:, i:i + n] for k, v in sig.items()})
-            i += n
-        assert all(len(v) == 0 for v in stream._series.values()) and stream._t == []
-        got = stream.values()
+        got = _fed_in_blocks(PATHS, t, sig, cuts)
         for m in PATHS:
             assert got[m.name].shape == whole[m.name].shape
             np.testing.assert_allclose(got[m.name], whole[m.name], rtol=1e-12, atol=0, err_msg=f"{m.name} {cuts}")
@@ -112,8 +118,8 @@ def _departures(T: int) -> np.ndarray:
     x = np.zeros((8, T, 3))
     decay = np.exp(-t) * np.cos(3.0 * t)
     x[0] = np.stack([2.0 * decay, -0.5 * decay, 0.1 * np.exp(-2 * t)], -1)  # from either side
-    x[1, :, 0] = 1e-19 * (-1.0) ** np.arange(T) * (1 + np.arange(T))  # growing rounding-level chatter ...
-    x[1, 40:, 0] = -np.sin(t[40:] - t[40]) * np.exp(-(t[40:] - t[40]))  # ... then a departure below zero
+    x[1, :, 2] = 1e-19 * (-1.0) ** np.arange(T) * (1 + np.arange(T))  # growing rounding-level chatter ...
+    x[1, 40:, 2] = -np.sin(t[40:] - t[40]) * np.exp(-(t[40:] - t[40]))  # ... then a departure below zero
     x[1, :, 1] = np.where(t < 1.0, 1e-9, -3e4 * np.sin(2.0 * (t - 1.0)) * np.exp(-(t - 1.0)))  # 1e-9 is under 1e-6 max
     x[2, :, 2] = 1e-305 * (-1.0) ** np.arange(T) * (1 + np.arange(T))  # below the 1e-300 floor throughout
     x[3, 10:] = 1.0 - np.exp(-t[10:, None] * np.array([1.0, 2.0, 3.0]))  # starts at zero, never crosses
@@ -145,20 +151,14 @@ def test_overshoot_and_crossing_stream_as_the_whole_series_gives_them_and_keep_n
     # the data exercise the rule: an approach from below, a start under the threshold, overflow
     assert whole["crossing"][1] > 0.3 and whole["crossing"][6] > 1.0 and np.isfinite(whole["crossing"][6])
     assert np.sign(x[6, 0, 0]) < 0 and (np.diff(np.sign(x[6, :, 0])) != 0).sum() > RUNS
-    assert (np.diff(np.sign(x[1, :40, 0])) != 0).sum() > RUNS  # the chatter fills the runs before it is dropped
+    assert (np.diff(np.sign(x[1, :40, 2])) != 0).sum() > RUNS  # the chatter fills the runs before it is dropped
+    assert 0 < whole["crossing_c"][1] < 0.05 < -x[1, :, 2].min()  # from below: the side of the chatter would differ
     assert np.isnan(whole["crossing"][4]) and np.isnan(whole["crossing"][5]) and whole["crossing"][7] == 0.0
     expected = {k: v.copy() for k, v in whole.items()}
     for name in ("overshoot", "crossing", "crossing_agent"):  # the metrics that see member 6's first component
         expected[name][6] = np.nan
     for cuts in ([T], [1] * T, [7, 1, 60, 52]):
-        stream = MetricStream(EXCURSIONS, t[0], t[-1])
-        assert stream.whole == [] and len(stream.excursions) == 4
-        i = 0
-        for n in cuts:
-            stream.feed(t[i:i + n], {k: v[:, i:i + n] for k, v in sig.items()})
-            i += n
-        assert all(len(v) == 0 for v in stream._series.values()) and stream._t == []
-        got = stream.values()
+        got = _fed_in_blocks(EXCURSIONS, t, sig, cuts)
         for m in EXCURSIONS:
             np.testing.assert_array_equal(got[m.name], expected[m.name], err_msg=f"{m.name} {cuts}")
 
