@@ -16,9 +16,10 @@ values equal :func:`sim_core.metrics.evaluate` on the same samples (up to summat
   run) or the whole run, and the final value.
 
 The accumulator update is one kernel, :func:`metric_sample`, that a compiled loop calls in
-its step loop (the rigid, the wheeled and the fault-tolerant spacecraft's, through
-:mod:`sim_core.loops.loop_metrics`) and :meth:`MetricStream.feed` calls on blocks of samples
-computed in numpy (the other loops' recorded blocks, the Python-stepped loop).
+its step loop (the rigid, the wheeled and the fault-tolerant spacecraft's and the
+quadrotor's, through :mod:`sim_core.loops.loop_metrics`) and :meth:`MetricStream.feed` calls
+on blocks of samples computed in numpy (the other loops' recorded blocks, the Python-stepped
+loop).
 
 The path lengths stream too, on the signal's vector samples instead of a scalar series
 (:func:`path_sample`): ``Σ ‖x_k - x_{k-1}‖`` with the previous sample kept per member, the
@@ -38,6 +39,8 @@ component whose running maximum changed sign more often than that within 1e-6 of
 value (an oscillation growing to the end, not a response settling) drops its oldest runs,
 and if one of those could still have been the first departure its value is ``nan``
 instead of a guess. No bundled scenario comes near it.
+The quadrotor loop samples them itself (:meth:`MetricStream.allocate_excursions`); the
+other loops feed them from their recorded blocks.
 
 A metric kind that fits none of these would keep its signal at the metric rate and be
 evaluated at the end (:func:`whole_series_signals` names such signals, for the memory a run
@@ -337,6 +340,7 @@ class MetricStream:
         self._path_block: np.ndarray | None = None
         #: per excursion metric: its accumulators (B, C, N_EXC), one row per component
         self._excursions: dict[str, np.ndarray] = {}
+        self._excursion_block: np.ndarray | None = None
         self._series: dict[str, list[np.ndarray]] = {m.signal: [] for m in self.whole}
         self._t: list[np.ndarray] = []
 
@@ -358,6 +362,21 @@ class MetricStream:
                 self._paths[m.name] = (block[:, i:i + 1], (members,))
             self._path_block = block
         return self._path_block
+
+    def allocate_excursions(self, members: int, widths: Sequence[int]) -> np.ndarray:
+        """The accumulators ``(B, C, N_EXC)`` of every excursion metric (``widths[i]``
+        components for metric ``i``, in order), for a compiled loop that updates them; each
+        metric's own are views of it (those a block fed already are carried over)."""
+        if self._excursion_block is None:
+            block = np.zeros((members, int(sum(widths)), N_EXC))
+            at = 0
+            for m, c in zip(self.excursions, widths):
+                if m.name in self._excursions:
+                    block[:, at:at + c] = self._excursions[m.name]
+                self._excursions[m.name] = block[:, at:at + c]
+                at += c
+            self._excursion_block = block
+        return self._excursion_block
 
     def signals(self) -> set[str]:
         return {m.signal for m in self.metrics}
@@ -421,7 +440,6 @@ class MetricStream:
         if work is not acc:
             acc[...] = work
 
-
     def _feed_one_excursion(self, m, x: np.ndarray) -> None:
         """A block of an excursion metric's signal (B, R, ...), its agent and component chosen
         as :func:`sim_core.metrics.evaluate` chooses them, each remaining component apart."""
@@ -432,7 +450,11 @@ class MetricStream:
         X = np.ascontiguousarray(x.reshape(x.shape[0], x.shape[1], -1), dtype=np.float64)
         if m.name not in self._excursions:
             self._excursions[m.name] = np.zeros((X.shape[0], X.shape[2], N_EXC))
-        _feed_excursion_block(self._excursions[m.name], X)
+        acc = self._excursions[m.name]
+        work = np.ascontiguousarray(acc)  # a view of a compiled loop's block is not
+        _feed_excursion_block(work, X)
+        if work is not acc:
+            acc[...] = work
 
 
 def _series(metric, x: np.ndarray) -> np.ndarray:

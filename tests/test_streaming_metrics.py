@@ -10,7 +10,7 @@ import pytest
 
 from sim_core import catalog, compiled_loop
 from sim_core.metrics import evaluate
-from sim_core.scenario import Metric, apply_overrides, read_document
+from sim_core.scenario import Metric, apply_overrides, read_document, variant_document
 from sim_core.simulation import Simulation
 from sim_core.streaming_metrics import MetricStream
 
@@ -232,8 +232,8 @@ def test_cli_keeps_what_it_is_asked_to(tmp_path):
 @pytest.mark.parametrize("sid", ["hu2017/case_c", "demos/quadrotor_step", "hu2011/normal", "mehrabian2015/formation",
                                  "dong2016/dff"])
 def test_every_loops_metrics_do_not_depend_on_what_is_kept(sid):
-    """Whether a loop samples the metrics itself (the wheeled and the fault-tolerant ones) or
-    feeds them from its recorded blocks at the metrics' rate (the quadrotor, formation and
+    """Whether a loop samples the metrics itself (the wheeled, fault-tolerant and quadrotor
+    ones) or feeds them from its recorded blocks at the metrics' rate (the formation and
     relative-pose loops), it never feeds them from what the run keeps: keeping less changes
     no metric."""
     doc = read_document(catalog.resolve(sid))
@@ -249,27 +249,36 @@ def test_every_loops_metrics_do_not_depend_on_what_is_kept(sid):
 
 WHEELED = ["hu2017/case_a", "hu2017/case_c", "hu2017/noise", "hu2017/sampled_0p1s", "demos/spacecraft_slew"]
 FAULT_TOLERANT = ["hu2011/normal", "hu2011/stuck_case_i", "hu2011/outage", "mehrabian2015/single_sc"]
+#: quadrotor cases, shortened: (scenario, variant, duration)
+QUADROTOR = [("demos/quadrotor_step", None, 3.0), ("xuanmung2025/flight_step", None, 0.3),
+             ("xuanmung2025/flight_step", "backstepping_ours", 0.3), ("xuanmung2025/fig2_grid", None, 0.03)]
 
 
-@pytest.mark.parametrize("sid, loop_name", [(s, "wheeled_spacecraft") for s in WHEELED]
-                         + [(s, "fault_tolerant_spacecraft") for s in FAULT_TOLERANT])
-def test_a_loop_samples_every_metric_itself_and_agrees_with_python(sid, loop_name):
+@pytest.mark.parametrize("sid, variant, duration, loop_name",
+                         [(s, None, 12.0, "wheeled_spacecraft") for s in WHEELED]
+                         + [(s, None, 12.0, "fault_tolerant_spacecraft") for s in FAULT_TOLERANT]
+                         + [(s, v, d, "quadrotor_attitude") for s, v, d in QUADROTOR])
+def test_a_loop_samples_every_metric_itself_and_agrees_with_python(sid, variant, duration, loop_name):
     """The wheeled loop (observer, wheel friction, noise, sampled control; hu2017's
-    Euler-angle path) and the loop of the spacecraft under faults (AISMC with its adaptive
+    Euler-angle path), the loop of the spacecraft under faults (AISMC with its adaptive
     states, thrusters stuck or out from 5 s, the bounded law of seed-003; the law's states
-    among the metrics) take every metric's samples themselves: the stream the loop fed alone
-    holds the same values as the Python-stepped run's, and a compiled run's metrics equal
-    them."""
+    among the metrics) and the quadrotor's (the constrained law with its filter and either
+    observer, sampled or not, the baselines; overshoot and crossing) take every metric's
+    samples themselves: the stream the loop fed alone holds the same values as the
+    Python-stepped run's, and a compiled run's metrics equal them."""
     import importlib
 
     expected = importlib.import_module(f"sim_core.loops.{loop_name}")
-    doc = apply_overrides(read_document(catalog.resolve(sid)), {"integrator.duration": 12.0})
+    doc = apply_overrides(variant_document(read_document(catalog.resolve(sid)), variant),
+                          {"integrator.duration": duration})
     sim = Simulation.from_document(doc, members=3, seed=5)
     stream = MetricStream(sim.scenario.metrics, 0.0, sim.n_steps * sim.h)
     loop, why = compiled_loop.coverage(sim)
     assert why is None and loop is expected and compiled_loop.metrics_in_loop(loop, sim, stream)
     if sid.startswith("hu2017"):
         assert stream.paths  # hu2017's Euler-angle path is among them
+    if loop_name == "quadrotor_attitude":
+        assert stream.excursions  # overshoot or crossing is among them
     # the loop alone feeds this stream: every step of the run, then its final sample from numpy
     seg = compiled_loop.advance_with_metrics(loop, sim, sim.n_steps, 2**62, stream)
     assert list(seg.steps) == [0]  # it kept only the first step's signals

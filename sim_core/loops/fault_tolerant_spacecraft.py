@@ -48,7 +48,7 @@ from sim_core.disturbances.time_functions import disturbance_into
 from sim_core.math.compiled import entry, kernel
 from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
 from sim_core.loops import Segment
-from sim_core.loops.loop_metrics import attitude_row_into, in_loop, metric_codes, reduce_row
+from sim_core.loops.loop_metrics import attitude_row_into, in_loop, reduce_row, stream_inputs
 from sim_core.loops.rk4_steps import faults_on_into, record_into, stage_state_into, step_end
 from sim_core.loops.segment_runs import composition_reason, run_kernel, segment_of
 from sim_core.streaming_metrics import N_ACC, N_PAR, MetricStream, metric_sample
@@ -148,11 +148,7 @@ def _advance(sim: "Simulation", n: int, rec_every: int, stream: MetricStream | N
     inputs = (_gains(law, B), sim.ref["q"], sim.ref["omega"], sim.plant.J, sim.plant.J_inv, f_value, d_par)
     shared = (sim.k, sim.ctrl_every or 0, LAWS[law.kind][0], _state_at(sim), n_D, A, lim, D, n_ch, f_kind, f_on,
               f_onset, f_end, f_mask, d_kind, d_time, sim.h, float(sim.limit), rec_every)
-    m_off, m_len, m_mode, m_comp = metric_codes(stream, metric_row(sim))
-    if stream is not None:
-        acc, codes = stream.allocate(B), (sim.record_every, stream.kinds, stream.pars, m_off, m_len, m_mode, m_comp)
-    else:
-        acc, codes = np.zeros((B, 0, N_ACC)), (0, m_off, np.zeros((0, N_PAR)), m_off, m_len, m_mode, m_comp)
+    acc, codes = stream_inputs(stream, B, metric_row(sim), sim.record_every)
     acc0 = acc.copy()
 
     def run(m: int) -> dict:

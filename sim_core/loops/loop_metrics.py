@@ -4,7 +4,10 @@ found in the loop's signal row, reduced to one number per sample as
 :func:`~sim_core.streaming_metrics.metric_sample` (or, for an Euler-angle path, to
 :func:`~sim_core.streaming_metrics.path_sample`). A loop lists the signals its row holds
 (name → offset and length); :func:`in_loop` says whether every metric of a stream is one of
-them, and :func:`metric_codes` gives the kernel each metric's place and reduction."""
+them, :func:`stream_inputs` and :func:`excursion_inputs` give the kernel each metric's
+accumulators, place and reduction, and :func:`sample_row` is the sample a kernel takes at a
+metric step (overshoot and crossing through
+:func:`~sim_core.streaming_metrics.excursion_sample`, one component at a time)."""
 
 from __future__ import annotations
 
@@ -14,23 +17,24 @@ import numpy as np
 
 from sim_core.math.compiled import kernel
 from sim_core.math.quaternion import quat_angle_of, quat_error_into
-from sim_core.streaming_metrics import MetricStream
+from sim_core.streaming_metrics import N_ACC, N_EXC, N_PAR, MetricStream, excursion_sample, metric_sample
 
 #: how a metric reduces its signal to a number per sample: norm, max |c|, component, |component|
 NORM, MAX_ABS, COMPONENT, ABS_COMPONENT = range(4)
 
 
-def in_loop(stream: MetricStream, row: Mapping[str, tuple[int, int]], euler_paths: bool = False) -> bool:
+def in_loop(stream: MetricStream, row: Mapping[str, tuple[int, int]], euler_paths: bool = False,
+            excursions: bool = False) -> bool:
     """Whether a loop whose row holds the signals ``row`` samples every metric of ``stream``
     itself (no agent picked, nothing needing the whole series; an Euler-angle path of the
-    attitude ``q`` when the loop takes ``euler_paths``; no overshoot or crossing, which the
-    run feeds from its recorded blocks)."""
-    if stream.whole or stream.excursions:
+    attitude ``q`` when the loop takes ``euler_paths``; overshoot and crossing of a row
+    signal when it takes ``excursions``, else the run feeds them from its recorded blocks)."""
+    if stream.whole or (stream.excursions and not excursions):
         return False
     if any(not (euler_paths and m.kind == "euler_path_length" and m.signal == "q" and m.agent is None)
            for m in stream.paths):
         return False
-    return all(m.signal in row and m.agent is None for m in stream.streamed)
+    return all(m.signal in row and m.agent is None for m in stream.streamed + stream.excursions)
 
 
 def metric_codes(stream: MetricStream | None, row: Mapping[str, tuple[int, int]]
@@ -44,6 +48,31 @@ def metric_codes(stream: MetricStream | None, row: Mapping[str, tuple[int, int]]
                     dtype=np.int64)
     comp = np.array([m.component or 0 for m in ms], dtype=np.int64)
     return off, length, mode, comp
+
+
+def stream_inputs(stream: MetricStream | None, members: int, row: Mapping[str, tuple[int, int]], every: int
+                  ) -> tuple[np.ndarray, tuple]:
+    """What a loop's kernel takes to sample ``stream``'s metrics every ``every``-th step: the
+    accumulators (B, M, N_ACC), then the sampling period, the kinds, parameters and
+    :func:`metric_codes`; without a stream, none and a period of 0 (never)."""
+    off, length, mode, comp = metric_codes(stream, row)
+    if stream is None:
+        return np.zeros((members, 0, N_ACC)), (0, off, np.zeros((0, N_PAR)), off, length, mode, comp)
+    return stream.allocate(members), (every, stream.kinds, stream.pars, off, length, mode, comp)
+
+
+def excursion_inputs(stream: MetricStream | None, members: int, row: Mapping[str, tuple[int, int]]
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The overshoot and crossing metrics' accumulators (B, C, N_EXC), a row per component
+    (:meth:`MetricStream.allocate_excursions`), and per metric the offset in the row of its
+    first component, its number of components, and its first accumulator row (the metric's
+    one component, or every component of its signal, as the block feed takes them)."""
+    ms = stream.excursions if stream is not None else []
+    off = np.array([row[m.signal][0] + (m.component or 0) for m in ms], dtype=np.int64)
+    width = np.array([1 if m.component is not None else row[m.signal][1] for m in ms], dtype=np.int64)
+    base = np.concatenate([[0], np.cumsum(width)[:-1]]).astype(np.int64) if len(ms) else width.copy()
+    acc = stream.allocate_excursions(members, width.tolist()) if stream is not None else np.zeros((members, 0, N_EXC))
+    return acc, off, width, base
 
 
 @kernel
@@ -63,6 +92,18 @@ def reduce_row(row, off, m, mode, comp) -> float:
         else:
             y += a * a
     return y if mode == MAX_ABS else np.sqrt(y)
+
+
+@kernel
+def sample_row(row, t, kinds, pars, acc, m_off, m_len, m_mode, m_comp, e_acc, e_off, e_len, e_base) -> None:
+    """One member's metric sample at time ``t`` from its signal row: each streamed metric's
+    reduction of its signal (:func:`reduce_row`) into ``acc`` (M, N_ACC), each component of
+    each excursion metric into its row of ``e_acc`` (C, N_EXC)."""
+    for m in range(kinds.shape[0]):
+        metric_sample(kinds[m], pars, acc, m, reduce_row(row, m_off[m], m_len[m], m_mode[m], m_comp[m]), t)
+    for e in range(e_off.shape[0]):
+        for c in range(e_len[e]):
+            excursion_sample(e_acc[e_base[e] + c], row[e_off[e] + c])
 
 
 @kernel

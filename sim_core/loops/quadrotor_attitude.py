@@ -13,7 +13,11 @@ loop does, with the same kernels the components' batched functions call::
 
 and writes the state and the stage-1 command at every recording step; :func:`advance`
 rebuilds the stage-1 signals of those steps from them with the components' own batched
-functions (:func:`recorded_aux`).
+functions (:func:`recorded_aux`). It samples the metrics itself (:func:`metric_row`: Θ, Θ̇,
+ω, Θ - Θ_r, the body torque, the command, the constrained law's filter error and virtual
+rate, the channels and rotor thrusts, at each metric step's stage 1; overshoot and crossing
+too), so a run keeps only what it is asked to; a metric of another signal (the observer's
+estimate error) makes the run feed every metric from the recorded blocks instead.
 
 Covered: the quadrotor_attitude plant (rotors or torque input); the active law one of
 :data:`LAWS`; the finite-time disturbance observer (exact or filtered η̇2, switched on or
@@ -48,7 +52,9 @@ from sim_core.plants.quadrotor_attitude import (
 )
 from sim_core.loops import Segment
 from sim_core.loops.divergence import first_out_of_range
+from sim_core.loops.loop_metrics import excursion_inputs, in_loop, sample_row, stream_inputs
 from sim_core.loops.member_split import run_split
+from sim_core.streaming_metrics import N_ACC, N_EXC, N_PAR, MetricStream
 
 if TYPE_CHECKING:
     from sim_core.simulation import Simulation
@@ -90,9 +96,39 @@ def not_covered(sim: "Simulation") -> str | None:
     return None
 
 
+def metric_row(sim: "Simulation") -> dict[str, tuple[int, int]]:
+    """The signals the loop computes itself for in-loop metrics: where each sits in its
+    signal row (:func:`_signal_row`), offset and length (the filter error and virtual rate
+    only under the constrained law, the rotor thrusts only with a rotor mixer)."""
+    n_ch = sim.chain.channel_shape[-1]
+    row = {"euler": (0, 3), "euler_rate": (3, 3), "omega": (6, 3), "euler_error": (9, 3), "torque": (12, 3),
+           "command": (15, 3), "actuator_output": (ROW_HEAD, n_ch), "actuator_before_faults": (ROW_HEAD, n_ch)}
+    if sim.controllers[sim.active].kind == "constrained_backstepping":
+        row["filter_error"], row["virtual_rate"] = (18, 3), (21, 3)
+    if sim.plant.M is not None:
+        row["rotor_thrust"] = (ROW_HEAD + n_ch, sim.plant.M.shape[1])
+    return row
+
+
+def metrics_in_loop(sim: "Simulation", stream: MetricStream) -> bool:
+    """Whether every metric of ``stream`` is one this loop samples itself (overshoot and
+    crossing included)."""
+    return in_loop(stream, metric_row(sim), excursions=True)
+
+
 def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
     indices and their stage-1 signals (:func:`recorded_aux`)."""
+    return _advance(sim, n, sim.record_every if record else 0, None)
+
+
+def advance_with_metrics(sim: "Simulation", n: int, keep_every: int, stream: MetricStream) -> Segment:
+    """Run ``n`` steps, sampling ``stream``'s metrics every ``record_every``-th step inside the
+    loop and keeping every ``keep_every``-th step's stage-1 signals."""
+    return _advance(sim, n, keep_every, stream)
+
+
+def _advance(sim: "Simulation", n: int, rec_every: int, stream: MetricStream | None) -> Segment:
     B = sim.B
     law = sim.controllers[sim.active]
     code = LAWS[law.kind]
@@ -117,27 +153,35 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     d = np.array(sim.disturbance(sim.t), dtype=float)  # constant terms only (not_covered)
     inputs = (gains, sim.ref["euler"], sim.plant.Jd, d, obs_par)
     shared = (sim.k, sim.ctrl_every or 0, code, rule, nu_at, M, A, lim, D, n_ch, obs_kind, int(sim.observer_on),
-              obs_at, sim.h, float(sim.limit), sim.record_every if record else 0)
-    run = _run(sim, n, inputs, shared)
+              obs_at, sim.h, float(sim.limit), rec_every)
+    row = metric_row(sim)
+    acc, codes = stream_inputs(stream, B, row, sim.record_every)
+    e_acc, e_off, e_len, e_base = excursion_inputs(stream, B, row)
+    start = (acc.copy(), e_acc.copy())
+    metrics = ((acc, e_acc), (*codes, e_off, e_len, e_base))
+    run = _run(sim, n, inputs, shared, metrics)
     if run["frozen"].all() and run["div_step"].max() + 1 < sim.k + n:
         # the last running member diverged before the segment's end: the run loop stops
         # stepping there (its remaining recordings repeat the frozen signals), so the segment
-        # ends there too; a rerun of that many steps is exact (nothing else changed)
+        # ends there too; a rerun of that many steps is exact (nothing else changed), from
+        # the metrics' accumulators as they were (it samples the same steps again)
         n = int(run["div_step"].max()) + 1 - sim.k
-        run = _run(sim, n, inputs, shared)
+        acc[...], e_acc[...] = start
+        run = _run(sim, n, inputs, shared, metrics)
     div_step, div_col = run["div_step"], run["div_col"]
     # a member diverges at the Python loop's t + h of the step that starts at t = k h
     diverged = [(int(b), int(div_col[b]), float(div_step[b] * sim.h + sim.h)) for b in np.flatnonzero(div_step >= 0)]
     steps = np.arange(sim.k, sim.k + n)
-    if not record:
+    if not rec_every:
         return Segment(n, run["x"], run["frozen"], {"u_cmd": run["u_held"]}, diverged)
     return Segment(n, run["x"], run["frozen"], {"u_cmd": run["u_held"]}, diverged,
-                   steps[steps % sim.record_every == 0], recorded_aux(sim, run["rec_x"], run["rec_u"], d))
+                   steps[steps % rec_every == 0], recorded_aux(sim, run["rec_x"], run["rec_u"], d))
 
 
-def _run(sim: "Simulation", n: int, inputs: tuple, shared: tuple) -> dict:
+def _run(sim: "Simulation", n: int, inputs: tuple, shared: tuple, metrics: tuple) -> dict:
     """``n`` steps of the segment from ``sim``'s current state into new arrays (``sim`` is
-    left as it was): the state, held command, frozen flags, divergences and recordings."""
+    left as it was): the state, held command, frozen flags, divergences and recordings; the
+    metrics' accumulators ``metrics[0]`` are updated in place."""
     B = sim.B
     rec_every = shared[-1]
     R = sum(1 for k in range(sim.k, sim.k + n) if k % rec_every == 0) if rec_every else 0
@@ -147,8 +191,8 @@ def _run(sim: "Simulation", n: int, inputs: tuple, shared: tuple) -> dict:
            "div_step": np.full(B, -1, dtype=np.int64), "div_col": np.zeros(B, dtype=np.int64),
            "rec_x": np.empty((B, R, sim.x.shape[1])), "rec_u": np.empty((B, R, 3))}
     per_member = (out["x"], *inputs, out["frozen"], out["u_held"], out["rec_x"], out["rec_u"], out["div_step"],
-                  out["div_col"])
-    run_split(_segment, B, B * n >= _SPLIT_WORK, per_member, (n, *shared))
+                  out["div_col"], *metrics[0])
+    run_split(_segment, B, B * n >= _SPLIT_WORK, per_member, (n, *shared, metrics[1]))
     return out
 
 
@@ -172,33 +216,39 @@ def recorded_aux(sim: "Simulation", X: np.ndarray, U: np.ndarray, d: np.ndarray)
             "u_plant": sim.chain.to_plant(demand), "disturbance": d_rec, "controller_states": ctrl_s[sim.active]}
 
 
-def _segment(x, gains, ref, Jd, d, obs_par, frozen, u_held, rec_x, rec_u, div_step, div_col,
+def _segment(x, gains, ref, Jd, d, obs_par, frozen, u_held, rec_x, rec_u, div_step, div_col, acc, e_acc,
              n, k0, ctrl_every, law, rule, nu_at, M, A, lim, D, n_ch, obs_kind, obs_on, obs_at, h, limit,
-             rec_every) -> None:
+             rec_every, metrics) -> None:
     """Call :func:`quadrotor_attitude_segment` with its one signature: C-contiguous float64
-    arrays (``x``, ``u_held`` and the recordings are written in place and made so by the
-    caller), boolean ``frozen``, int64 index arrays, Python floats, and the segment's
-    scratch arrays, allocated here (the kernel runs without numba's reference counting,
-    so it allocates nothing). One signature means the kernel cache holds every version the
-    lab calls, compiled once under its lock (:func:`warm`), and no process ever compiles it
-    outside that lock."""
+    arrays (``x``, ``u_held``, the recordings and the metrics' accumulators ``acc`` and
+    ``e_acc`` are written in place and made so by the caller), boolean ``frozen``, int64
+    index arrays, Python floats, and the segment's scratch arrays, allocated here (the kernel
+    runs without numba's reference counting, so it allocates nothing). One signature means
+    the kernel cache holds every version the lab calls, compiled once under its lock
+    (:func:`warm`), and no process ever compiles it outside that lock."""
+    m_every, kinds, pars, m_off, m_len, m_mode, m_comp, e_off, e_len, e_base = metrics
     f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
-    opts = np.array([n, k0, ctrl_every, law, rule, nu_at, n_ch, obs_kind, obs_on, rec_every], dtype=np.int64)
+    i64 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
+    opts = np.array([n, k0, ctrl_every, law, rule, nu_at, n_ch, obs_kind, obs_on, rec_every, m_every], dtype=np.int64)
     width = max(x.shape[1], n_ch, D.shape[0], 1)
-    quadrotor_attitude_segment(x, opts, f(gains), f(ref), f(Jd), f(M), f(A), f(lim), f(D), f(d),
-                               np.ascontiguousarray(obs_at, dtype=np.int64), f(obs_par), float(h), float(limit),
-                               frozen, u_held, rec_x, rec_u, div_step, div_col, np.zeros((2, 3, 3)),
-                               np.zeros((N_VEC3, 4)), np.zeros((N_ROWS, width)))
+    n_in = D.shape[0] if D.shape[0] > 0 else n_ch
+    quadrotor_attitude_segment(x, opts, f(gains), f(ref), f(Jd), f(M), f(A), f(lim), f(D), f(d), i64(obs_at),
+                               f(obs_par), float(h), float(limit), frozen, u_held, rec_x, rec_u, div_step, div_col,
+                               np.zeros((2, 3, 3)), np.zeros((N_VEC3, 4)), np.zeros((N_ROWS, width)),
+                               np.zeros(ROW_HEAD + n_ch + n_in), i64(kinds), f(pars), acc, i64(m_off), i64(m_len),
+                               i64(m_mode), i64(m_comp), e_acc, i64(e_off), i64(e_len), i64(e_base))
 
 
 def warm() -> None:
     """Compile (or load) the segment kernel by calling it once on one member at rest."""
     x = np.zeros((1, 9))
+    none = np.zeros(0, dtype=np.int64)
     _segment(x, np.ones((1, 14)), np.zeros((1, 3)), np.ones((1, 3)), np.zeros((1, 3)), np.ones((1, 8)),
              np.zeros(1, dtype=bool), np.zeros((1, 3)), np.empty((1, 1, 9)), np.empty((1, 1, 3)),
-             np.full(1, -1, dtype=np.int64), np.zeros(1, dtype=np.int64),
-             1, 0, 0, CONSTRAINED, 0, 6, np.zeros((0, 0)), np.zeros((0, 0)), np.zeros(0), np.zeros((0, 0)), 3,
-             NO_OBSERVER, 0, np.zeros(0, dtype=np.int64), 1e-3, 1e6, 1)
+             np.full(1, -1, dtype=np.int64), np.zeros(1, dtype=np.int64), np.zeros((1, 0, N_ACC)),
+             np.zeros((1, 0, N_EXC)), 1, 0, 0, CONSTRAINED, 0, 6, np.zeros((0, 0)), np.zeros((0, 0)), np.zeros(0),
+             np.zeros((0, 0)), 3, NO_OBSERVER, 0, none, 1e-3, 1e6, 1,
+             (1, none, np.zeros((0, N_PAR)), none, none, none, none, none, none, none))
 
 
 #: rows of the 4-vector scratch: the law's terms (11, :data:`TERMS`), then Θ̇, g(ω), the
@@ -208,6 +258,9 @@ N_VEC3 = 19
 #: rows of the state-sized scratch: the 4 stage derivatives, the stage state, the new
 #: state, the channels and the plant input
 N_ROWS = 8
+#: where the signal row's channels start (:func:`metric_row`, :func:`_signal_row`): after Θ,
+#: Θ̇, ω, Θ - Θ_r, τ, the command, the filter error and the virtual rate (3 values each)
+ROW_HEAD = 24
 
 #: the segment kernel is compiled without numba's reference counting (NRT): every array it
 #: touches comes from its caller, and the views it passes to the inlined kernels then cost
@@ -317,13 +370,38 @@ def _derivative(xs, u, law, rule, nu_at, mode, sampled, g, ref, Jd, d, M, A, lim
             dx[nu_at + i] = T[8, i]
 
 
+@kernel
+def _signal_row(xs, x2, ref, tau, u, T, ch, up, n_ch, n_in, row):
+    """The signals the metrics may sample, at the step's start (stage 1, state ``xs``, after
+    :func:`_derivative` filled its scratch), into ``row`` (laid out as :func:`metric_row`):
+    Θ, Θ̇, ω, Θ - Θ_r, the body torque, the command, the constrained law's e_f and ν1, the
+    channels and the plant input."""
+    for i in range(3):
+        row[i] = xs[i]
+        row[3 + i] = x2[i]
+        row[6 + i] = xs[3 + i]
+        row[9 + i] = xs[i] - ref[i]
+        row[12 + i] = tau[i]
+        row[15 + i] = u[i]
+        row[18 + i] = T[7, i]
+        row[21 + i] = T[1, i]
+    for i in range(n_ch):
+        row[ROW_HEAD + i] = ch[i]
+    for i in range(n_in):
+        row[ROW_HEAD + n_ch + i] = up[i]
+
+
 @segment_kernel
 def quadrotor_attitude_segment(x, opts, gains, ref, Jd, M, A, lim, D, d, obs_at, obs_par, h, limit, frozen, u_held,
-                               rec_x, rec_u, div_step, div_col, mats, vecs, rows):
+                               rec_x, rec_u, div_step, div_col, mats, vecs, rows, row, kinds, pars, acc, m_off, m_len,
+                               m_mode, m_comp, e_acc, e_off, e_len, e_base):
     """``opts[0]`` RK4 steps from step ``opts[1]`` for every member of ``x`` (B, n_x), in
-    place (``opts``: the integers of :func:`_segment`; ``mats``, ``vecs``, ``rows``: scratch)."""
-    n, k0, ctrl_every, law, rule, nu_at, n_ch, obs_kind, obs_on, rec_every = (
-        opts[0], opts[1], opts[2], opts[3], opts[4], opts[5], opts[6], opts[7], opts[8], opts[9])
+    place (``opts``: the integers of :func:`_segment`; ``mats``, ``vecs``, ``rows``, ``row``:
+    scratch). Every ``opts[10]``-th step (0: never) the metrics take their stage-1 sample of
+    the signal row (:func:`~sim_core.loops.loop_metrics.sample_row`) into ``acc`` and, for
+    overshoot and crossing, ``e_acc``."""
+    n, k0, ctrl_every, law, rule, nu_at, n_ch, obs_kind, obs_on, rec_every, m_every = (
+        opts[0], opts[1], opts[2], opts[3], opts[4], opts[5], opts[6], opts[7], opts[8], opts[9], opts[10])
     B = x.shape[0]
     NX = x.shape[1]
     sampled = ctrl_every > 0
@@ -342,6 +420,8 @@ def quadrotor_attitude_segment(x, opts, gains, ref, Jd, M, A, lim, D, d, obs_at,
     ks = rows[0:4]
     k1, k2, k3, k4 = rows[0], rows[1], rows[2], rows[3]
     xs, xn = rows[4], rows[5]
+    ch, up, tau = rows[6], rows[7], vecs[16]
+    n_in = D.shape[0] if D.shape[0] > 0 else n_ch
     half = 0.5 * h
     sixth = h / 6.0
     for b in range(B):
@@ -357,23 +437,18 @@ def quadrotor_attitude_segment(x, opts, gains, ref, Jd, M, A, lim, D, d, obs_at,
         for j in range(n):
             k = k0 + j
             rec = rec_every > 0 and k % rec_every == 0
-            # a command outside the stages: a new sample, or a frozen member's recording
-            if (sampled and k % ctrl_every == 0) or (frozen[b] and rec and not sampled):
+            met = m_every > 0 and k % m_every == 0
+            if sampled and k % ctrl_every == 0:  # a new sample of the held command
                 nu = xb[nu_at:nu_at + 3] if nu_at >= 0 else xb[0:3]
                 _measure(xb, Jb, obs_kind, obs_at, par, trig, W, x2, gyro, est)
                 _command(law, rule, mode, xb[0:3], xb[3:6], trig, x2, nu, g, rb, Jb, db, est, T, u_stage, M3, rhs, wdot)
-            if frozen[b]:
-                if rec:
-                    for i in range(NX):
-                        rec_x[b, r, i] = xb[i]
-                    for i in range(3):
-                        rec_u[b, r, i] = u_stage[i]
-                    r += 1
-                continue
             # RK4 (same stage order and sums as sim_core.integrators.rk4); one call site for
-            # the derivative keeps the compiled function small
+            # the derivative keeps the compiled function small. A frozen member takes only
+            # stage 1, for the signals its metric and recording steps repeat.
             for s in range(4):
                 if s == 0:
+                    if frozen[b] and not (rec or met):
+                        break
                     for i in range(NX):
                         xs[i] = xb[i]
                 else:
@@ -382,12 +457,21 @@ def quadrotor_attitude_segment(x, opts, gains, ref, Jd, M, A, lim, D, d, obs_at,
                         xs[i] = xb[i] + c * ks[s - 1, i]
                 _derivative(xs, u_stage, law, rule, nu_at, mode, sampled, g, rb, Jb, db, M, A, lim, D, n_ch, obs_kind,
                             obs_at, par, mats, vecs, rows, ks[s])
-                if s == 0 and rec:
-                    for i in range(NX):
-                        rec_x[b, r, i] = xb[i]
-                    for i in range(3):
-                        rec_u[b, r, i] = u_stage[i]
-                    r += 1
+                if s == 0:
+                    if met:
+                        _signal_row(xs, x2, rb, tau, u_stage, T, ch, up, n_ch, n_in, row)
+                        sample_row(row, k * h, kinds, pars, acc[b], m_off, m_len, m_mode, m_comp, e_acc[b], e_off,
+                                   e_len, e_base)
+                    if rec:
+                        for i in range(NX):
+                            rec_x[b, r, i] = xb[i]
+                        for i in range(3):
+                            rec_u[b, r, i] = u_stage[i]
+                        r += 1
+                    if frozen[b]:
+                        break
+            if frozen[b]:
+                continue
             for i in range(NX):
                 xn[i] = xb[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
             bad = first_out_of_range(xn, NX, limit)

@@ -39,7 +39,7 @@ from sim_core.math.quaternion import quat_normalize_into
 from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
 from sim_core.loops import Segment
 from sim_core.loops.divergence import first_out_of_range
-from sim_core.loops.loop_metrics import attitude_row_into, in_loop, metric_codes, reduce_row
+from sim_core.loops.loop_metrics import attitude_row_into, in_loop, reduce_row, stream_inputs
 from sim_core.loops.member_split import run_split
 from sim_core.streaming_metrics import N_ACC, N_PAR, MetricStream, metric_sample
 
@@ -126,15 +126,11 @@ def _advance(sim: "Simulation", n: int, rec_every: int, stream: MetricStream | N
     div_col = np.zeros(B, dtype=np.int64)
     x = np.array(sim.x, order="C")  # a new array, as a Python step makes: callers may hold views of the old
     frozen = sim.frozen.copy()
-    m_off, m_len, m_mode, m_comp = metric_codes(stream, metric_row(n_ch))
-    if stream is not None:
-        acc, kinds, pars, m_every = stream.allocate(B), stream.kinds, stream.pars, sim.record_every
-    else:
-        acc, kinds, pars, m_every = np.zeros((B, 0, N_ACC)), m_off, np.zeros((0, N_PAR)), 0
+    acc, codes = stream_inputs(stream, B, metric_row(n_ch), sim.record_every)
     per_member = (x, gains, sim.ref["q"], sim.ref["omega"], sim.plant.J, sim.plant.J_inv, frozen, u_held,
                   rec_x, rec_u, div_step, div_col, acc)
     shared = (n, sim.k, sim.ctrl_every or 0, LAWS[law.kind], A, lim, D, n_ch, sim.h, float(sim.limit), rec_every,
-              m_every, kinds, pars, m_off, m_len, m_mode, m_comp)
+              *codes)
     run_split(_segment, B, B >= _SPLIT_MEMBERS, per_member, shared)
     diverged = [(int(b), int(div_col[b]), float((div_step[b] + 1) * sim.h)) for b in np.flatnonzero(div_step >= 0)]
     return Segment(n, x, frozen, {"u_cmd": u_held}, diverged,

@@ -52,7 +52,7 @@ from sim_core.observers.ref23_standin import ref23_observer_derivative_into, ref
 from sim_core.plants.rigid_spacecraft import wheel_momentum_into, wheeled_body_derivative_into
 from sim_core.loops import Segment
 from sim_core.loops.divergence import first_out_of_range
-from sim_core.loops.loop_metrics import attitude_row_into, in_loop, metric_codes, reduce_row
+from sim_core.loops.loop_metrics import attitude_row_into, in_loop, reduce_row, stream_inputs
 from sim_core.loops.member_split import run_split
 from sim_core.loops.switch_state_inputs import per_switch_state
 from sim_core.sensors.attitude_noise import attitude_noise_into
@@ -231,17 +231,13 @@ def _advance(sim: "Simulation", n: int, rec_every: int, stream: MetricStream | N
     frozen = sim.frozen.copy()
     members, shared = packed
     n_ch = sim.chain.channel_shape[-1]
-    m_off, m_len, m_mode, m_comp = metric_codes(stream, metric_row(n_ch, sim.observer is not None))
-    if stream is not None:
-        acc, kinds, pars, m_every = stream.allocate(B), stream.kinds, stream.pars, sim.record_every
-        p_acc = stream.allocate_paths(B, 3)
-    else:
-        acc, kinds, pars, m_every, p_acc = np.zeros((B, 0, N_ACC)), m_off, np.zeros((0, N_PAR)), 0, np.zeros((B, 0, 5))
+    acc, codes = stream_inputs(stream, B, metric_row(n_ch, sim.observer is not None), sim.record_every)
+    p_acc = stream.allocate_paths(B, 3) if stream is not None else np.zeros((B, 0, 5))
     run_split(_segment, B, B * n >= _SPLIT_WORK,
               (x, *members, np.ascontiguousarray(noise_u, dtype=np.float64), frozen, u_held, rec_x, rec_u, rec_q, rec_d,
                div_step, div_col, acc, p_acc),
               (n, sim.k, np.ascontiguousarray(noise_idx, dtype=np.int64), rec_every, shared,
-               (m_every, kinds, pars, m_off, m_len, m_mode, m_comp)))
+               codes))
     # as Python: a member diverges at t + h of the step that starts at t = k h
     diverged = [(int(b), int(div_col[b]), float(div_step[b]) * sim.h + sim.h) for b in np.flatnonzero(div_step >= 0)]
     return Segment(n, x, frozen, {"u_cmd": u_held, **held_noise}, diverged,
