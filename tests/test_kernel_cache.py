@@ -213,13 +213,20 @@ def test_mismatched_index_and_data_files_are_rebuilt(sealed_cache, tmp_path):
 
 
 def test_foreign_cache_file_is_rebuilt(sealed_cache, tmp_path):
-    """A file the build did not write (another numba, another machine, or a write outside the lock)."""
+    """A file the build did not write (another numba, another machine, or a write outside the
+    lock), here among the rigid-spacecraft loop's files: the core and the loops compare their
+    files with their manifests alike (kernel_cache._compare), and a loop's rebuild is the
+    shorter one (the core's own rebuild on a spoilt file: test_flipped_byte_in_cache_is_rebuilt)."""
     d = _copy_of(sealed_cache, tmp_path / "home")
-    nbi = next(d.rglob("*.nbi"))
-    (nbi.parent / ("stray." + nbi.name)).write_bytes(nbi.read_bytes())
+    nbi = next(f for f in d.rglob("*.nbi") if f.name.startswith("rigid_spacecraft."))
+    stray = nbi.parent / nbi.name.replace("rigid_spacecraft.", "rigid_spacecraft.stray_", 1)
+    stray.write_bytes(nbi.read_bytes())
+    core = (d / "MANIFEST.json").read_bytes()
     r = _finish(_start(PEER, _env(tmp_path / "home")), "run on a foreign cache")
     _assert_peer(r["summary"], "run on a foreign cache")
-    assert "written outside a build" in r["stderr"]
+    assert "rigid_spacecraft loop" in r["stderr"] and "written outside a build" in r["stderr"]
+    assert not stray.exists() and "moved aside" not in r["stderr"] and (d / "MANIFEST.json").read_bytes() == core
+    assert _sealed_state(tmp_path / "home")[:2] == [None, None]
 
 
 def test_build_killed_half_way_is_rebuilt(tmp_path):
