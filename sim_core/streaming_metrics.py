@@ -16,10 +16,9 @@ values equal :func:`sim_core.metrics.evaluate` on the same samples (up to summat
   run) or the whole run, and the final value.
 
 The accumulator update is one kernel, :func:`metric_sample`, that a compiled loop calls in
-its step loop (the rigid, the wheeled and the fault-tolerant spacecraft's and the
-quadrotor's, through :mod:`sim_core.loops.loop_metrics`) and :meth:`MetricStream.feed` calls
-on blocks of samples computed in numpy (the other loops' recorded blocks, the Python-stepped
-loop).
+its step loop (every compiled loop, through :mod:`sim_core.loops.loop_metrics`) and
+:meth:`MetricStream.feed` calls on blocks of samples computed in numpy (a loop's recorded
+blocks when a metric reads a signal its row does not hold, the Python-stepped loop).
 
 The path lengths stream too, on the signal's vector samples instead of a scalar series
 (:func:`path_sample`): ``Σ ‖x_k - x_{k-1}‖`` with the previous sample kept per member, the
@@ -39,8 +38,9 @@ component whose running maximum changed sign more often than that within 1e-6 of
 value (an oscillation growing to the end, not a response settling) drops its oldest runs,
 and if one of those could still have been the first departure its value is ``nan``
 instead of a guess. No bundled scenario comes near it.
-The quadrotor loop samples them itself (:meth:`MetricStream.allocate_excursions`); the
-other loops feed them from their recorded blocks.
+The quadrotor and relative-pose loops sample them themselves
+(:meth:`MetricStream.allocate_excursions`); the other loops feed them from their recorded
+blocks.
 
 A metric kind that fits none of these would keep its signal at the metric rate and be
 evaluated at the end (:func:`whole_series_signals` names such signals, for the memory a run

@@ -232,10 +232,10 @@ def test_cli_keeps_what_it_is_asked_to(tmp_path):
 @pytest.mark.parametrize("sid", ["hu2017/case_c", "demos/quadrotor_step", "hu2011/normal", "mehrabian2015/formation",
                                  "dong2016/dff"])
 def test_every_loops_metrics_do_not_depend_on_what_is_kept(sid):
-    """Whether a loop samples the metrics itself (the wheeled, fault-tolerant and quadrotor
-    ones) or feeds them from its recorded blocks at the metrics' rate (the formation and
-    relative-pose loops), it never feeds them from what the run keeps: keeping less changes
-    no metric."""
+    """Whether a loop samples the metrics itself (every loop, for the metrics of the bundled
+    scenarios) or feeds them from its recorded blocks at the metrics' rate (a metric of a
+    signal the loop's row does not hold), it never feeds them from what the run keeps:
+    keeping less changes no metric."""
     doc = read_document(catalog.resolve(sid))
     full = Simulation.from_document(doc).run()
     assert full.info["compiled"] is True and full.metrics
@@ -252,20 +252,33 @@ FAULT_TOLERANT = ["hu2011/normal", "hu2011/stuck_case_i", "hu2011/outage", "mehr
 #: quadrotor cases, shortened: (scenario, variant, duration)
 QUADROTOR = [("demos/quadrotor_step", None, 3.0), ("xuanmung2025/flight_step", None, 0.3),
              ("xuanmung2025/flight_step", "backstepping_ours", 0.3), ("xuanmung2025/fig2_grid", None, 0.03)]
+#: relative-pose cases, shortened: (scenario, variant, duration)
+RELATIVE_POSE = [("dong2016/dff", None, 60.0), ("dong2016/dff", "adt_standin", 60.0),
+                 ("dong2016/dff", "adf_standin", 60.0), ("demos/chaser_approach", None, 40.0)]
+#: formation cases, shortened: (scenario, variant, duration)
+FORMATION = [("mehrabian2015/formation", None, 20.0), ("mehrabian2015/formation", "set1_velocity_free", 20.0),
+             ("mehrabian2015/monte_carlo", "baseline_standin", 20.0), ("mehrabian2015/heterogeneous", None, 20.0),
+             ("demos/formation_sync", None, 20.0)]
 
 
 @pytest.mark.parametrize("sid, variant, duration, loop_name",
                          [(s, None, 12.0, "wheeled_spacecraft") for s in WHEELED]
                          + [(s, None, 12.0, "fault_tolerant_spacecraft") for s in FAULT_TOLERANT]
-                         + [(s, v, d, "quadrotor_attitude") for s, v, d in QUADROTOR])
+                         + [(s, v, d, "quadrotor_attitude") for s, v, d in QUADROTOR]
+                         + [(s, v, d, "relative_pose") for s, v, d in RELATIVE_POSE]
+                         + [(s, v, d, "spacecraft_formation") for s, v, d in FORMATION])
 def test_a_loop_samples_every_metric_itself_and_agrees_with_python(sid, variant, duration, loop_name):
     """The wheeled loop (observer, wheel friction, noise, sampled control; hu2017's
     Euler-angle path), the loop of the spacecraft under faults (AISMC with its adaptive
     states, thrusters stuck or out from 5 s, the bounded law of seed-003; the law's states
-    among the metrics) and the quadrotor's (the constrained law with its filter and either
-    observer, sampled or not, the baselines; overshoot and crossing) take every metric's
-    samples themselves: the stream the loop fed alone holds the same values as the
-    Python-stepped run's, and a compiled run's metrics equal them."""
+    among the metrics), the quadrotor's (the constrained law with its filter and either
+    observer, sampled or not, the baselines; overshoot and crossing) and the relative pose's
+    (the DFF law and both stand-ins with their sliding variables, the pose PD; dual-part
+    errors, a crossing and the path of p) and the formation's (the synchronization laws with
+    and without rate feedback, the Tayebi stand-in, consensus PD; per-agent signals, the
+    synchronization errors, a metric of the leader alone and one of the followers) take
+    every metric's samples themselves: the stream the loop fed alone holds the same values
+    as the Python-stepped run's, and a compiled run's metrics equal them."""
     import importlib
 
     expected = importlib.import_module(f"sim_core.loops.{loop_name}")
@@ -277,8 +290,12 @@ def test_a_loop_samples_every_metric_itself_and_agrees_with_python(sid, variant,
     assert why is None and loop is expected and compiled_loop.metrics_in_loop(loop, sim, stream)
     if sid.startswith("hu2017"):
         assert stream.paths  # hu2017's Euler-angle path is among them
-    if loop_name == "quadrotor_attitude":
+    if loop_name == "quadrotor_attitude" or sid == "dong2016/dff":
         assert stream.excursions  # overshoot or crossing is among them
+    if sid == "dong2016/dff":
+        assert [m.signal for m in stream.paths] == ["p"]  # and the path of p
+    if sid in ("mehrabian2015/monte_carlo", "mehrabian2015/heterogeneous"):
+        assert {str(m.agent) for m in stream.streamed} >= {"0", "[1, 2, 3]"}  # the leader's and the followers'
     # the loop alone feeds this stream: every step of the run, then its final sample from numpy
     seg = compiled_loop.advance_with_metrics(loop, sim, sim.n_steps, 2**62, stream)
     assert list(seg.steps) == [0]  # it kept only the first step's signals
@@ -293,6 +310,25 @@ def test_a_loop_samples_every_metric_itself_and_agrees_with_python(sid, variant,
     for k in slow.metrics:
         np.testing.assert_allclose(got[k], slow.metrics[k], rtol=1e-12, atol=1e-14, err_msg=f"{sid} {k}")
         np.testing.assert_allclose(fast.metrics[k], slow.metrics[k], rtol=1e-12, atol=1e-14, err_msg=f"{sid} {k}")
+
+
+def test_a_metric_the_loop_cannot_read_sends_the_run_to_the_block_feed():
+    """A formation metric of agents 1 and 3 (not one run of agents) or of one component of
+    every agent is not read from the loop's row: the run feeds every metric from its recorded
+    blocks, and gets the Python-stepped values all the same."""
+    doc = apply_overrides(read_document(catalog.resolve("mehrabian2015/formation")), {"integrator.duration": 10.0})
+    for extra in ({"name": "odd", "kind": "max_abs", "signal": "torque", "agent": [1, 3]},
+                  {"name": "axis", "kind": "max_abs", "signal": "torque", "component": 2}):
+        d = dict(doc, metrics=list(doc["metrics"]) + [extra])
+        sim = Simulation.from_document(d, members=2, seed=5)
+        stream = MetricStream(sim.scenario.metrics, 0.0, sim.n_steps * sim.h)
+        loop, why = compiled_loop.coverage(sim)
+        assert why is None and not compiled_loop.metrics_in_loop(loop, sim, stream), extra
+        fast = sim.run(record_every=2**62)
+        slow = Simulation.from_document(d, members=2, seed=5, compiled=False).run()
+        assert fast.info["compiled"] and np.all(fast.metrics[extra["name"]] > 0)
+        for k in slow.metrics:
+            np.testing.assert_allclose(fast.metrics[k], slow.metrics[k], rtol=1e-12, atol=1e-14, err_msg=k)
 
 
 def test_a_segment_cut_short_by_every_member_diverging_samples_its_steps_once():

@@ -153,7 +153,7 @@ def _advance(sim: "Simulation", n: int, rec_every: int, stream: MetricStream | N
 
     def run(m: int) -> dict:
         acc[...] = acc0  # a rerun (every member froze early) samples the same steps again
-        return run_kernel(sim, m, _segment, inputs, shared, (3,), n_ch, 3, _SPLIT_WORK, (acc, codes))
+        return run_kernel(sim, m, _segment, inputs, shared, (3,), n_ch, 3, _SPLIT_WORK, ((acc,), codes))
 
     return segment_of(sim, n, rec_every > 0, run, rec_every)
 

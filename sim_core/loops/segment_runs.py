@@ -44,10 +44,10 @@ def run_kernel(sim: "Simulation", n: int, segment: Callable, inputs: tuple, shar
     """``n`` steps of ``segment`` from ``sim``'s current state into new arrays (``sim`` is left
     as it was): the state, held command, frozen flags, divergences and the recordings (state,
     command ``u_shape``, ``n_ch`` delivered channels, ``n_d`` disturbance values a step).
-    A loop that samples the metrics itself passes ``metrics``: the accumulators (B, M, N_ACC)
-    that it updates in place, cut with the members, then the codes the kernel reads
-    (:func:`sim_core.loops.loop_metrics.metric_codes`); ``segment`` takes them after
-    ``div_col`` and after the recording period."""
+    A loop that samples the metrics itself passes ``metrics``: a tuple of the accumulator
+    arrays (members first, e.g. (B, M, N_ACC)) that it updates in place, cut with the
+    members, then the codes the kernel reads (:func:`sim_core.loops.loop_metrics.stream_inputs`
+    and the like); ``segment`` takes them after ``div_col`` and after the recording period."""
     B = sim.B
     rec_every = shared[-1]
     R = sum(1 for k in range(sim.k, sim.k + n) if k % rec_every == 0) if rec_every else 0
@@ -63,7 +63,7 @@ def run_kernel(sim: "Simulation", n: int, segment: Callable, inputs: tuple, shar
     if metrics is None:
         run_split(segment, B, B * n >= split_work, per_member, (n, *shared))
     else:
-        run_split(segment, B, B * n >= split_work, per_member + (metrics[0],), (n, *shared, metrics[1]))
+        run_split(segment, B, B * n >= split_work, per_member + tuple(metrics[0]), (n, *shared, metrics[1]))
     out["rec_u"] = out["rec_u"].reshape((B, R) + u_shape)  # the kernel writes commands flat
     return out
 

@@ -14,8 +14,10 @@ The graph (adjacency ``A`` and reference access ``b``) is read from the plant at
 every segment, so a link switched live acts from the next step, as in Python. At every
 recording step the loop writes the state, the stage-1 command, the delivered channels and the
 disturbance; :func:`sim_core.loops.segment_runs.recorded_aux` rebuilds the other stage-1
-signals from them with the components' batched functions. The plant-independent parts of the
-step are :mod:`sim_core.loops.rk4_steps`.
+signals from them with the components' batched functions. It samples the metrics itself
+(:func:`metric_row`: per agent the attitude error, ω, torque, command, synchronization errors
+and channels, at each metric step's stage 1; a metric may pick an agent), so a run keeps only
+what it is asked to. The plant-independent parts of the step are :mod:`sim_core.loops.rk4_steps`.
 
 Covered: the formation plant; the active law one of :data:`LAWS` (with its states; an
 inactive law's states stay where they are, as in Python); allocation, saturation and
@@ -38,10 +40,13 @@ from sim_core.controllers.distributed_sync import distributed_sync_into
 from sim_core.controllers.tayebi_standin import abdessameud_tayebi_into
 from sim_core.disturbances.time_functions import disturbance_into
 from sim_core.math.compiled import entry, kernel
+from sim_core.math.quaternion import quat_angle_of, quat_error_into, quat_multiply_into, quat_rotate_into
 from sim_core.plants.rigid_spacecraft import rigid_body_derivative_into
 from sim_core.loops import Segment
+from sim_core.loops.loop_metrics import in_loop, sample_row, stream_inputs
 from sim_core.loops.rk4_steps import faults_on_into, record_into, stage_state_into, step_end
 from sim_core.loops.segment_runs import composition_reason, run_kernel, segment_of
+from sim_core.streaming_metrics import N_ACC, N_EXC, N_PAR, MetricStream
 
 if TYPE_CHECKING:
     from sim_core.simulation import Simulation
@@ -83,9 +88,35 @@ def _law(sim: "Simulation") -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
     return code, gains, flags, np.array(at + [-1] * (2 - len(at)), dtype=np.int64)
 
 
+def metric_row(N: int, n_ch: int) -> dict[str, tuple[int, int]]:
+    """The signals the loop computes itself for in-loop metrics, each a block per agent of the
+    ``N``: where each sits in its signal row (:func:`_signal_row`), offset and length."""
+    return {"attitude_error_angle": (0, N), "attitude_error_vector": (N, 3 * N), "omega": (4 * N, 3 * N),
+            "torque": (7 * N, 3 * N), "command": (10 * N, 3 * N), "sync_attitude_error": (13 * N, 3 * N),
+            "sync_rate_error": (16 * N, 3 * N), "actuator_output": (19 * N, N * n_ch),
+            "actuator_before_faults": (19 * N + N * n_ch, N * n_ch)}
+
+
+def metrics_in_loop(sim: "Simulation", stream: MetricStream) -> bool:
+    """Whether every metric of ``stream`` is one this loop samples itself (an agent's own
+    included)."""
+    N = sim.plant.n_agents
+    return in_loop(stream, metric_row(N, sim.chain.channel_shape[-1]), agents=N)
+
+
 def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     """Run ``n`` steps of ``sim`` compiled; with ``record``, return the recording steps'
     indices and their stage-1 signals."""
+    return _advance(sim, n, sim.record_every if record else 0, None)
+
+
+def advance_with_metrics(sim: "Simulation", n: int, keep_every: int, stream: MetricStream) -> Segment:
+    """Run ``n`` steps, sampling ``stream``'s metrics every ``record_every``-th step inside the
+    loop and keeping every ``keep_every``-th step's stage-1 signals."""
+    return _advance(sim, n, keep_every, stream)
+
+
+def _advance(sim: "Simulation", n: int, rec_every: int, stream: MetricStream | None) -> Segment:
     B, plant, chain = sim.B, sim.plant, sim.chain
     n_ch = chain.channel_shape[-1]
     A = chain.A if chain.A is not None else np.zeros((0, 0))
@@ -97,26 +128,34 @@ def advance(sim: "Simulation", n: int, record: bool) -> Segment:
     inputs = (gains, sim.ref["q"], sim.ref["omega"], plant.J, plant.J_inv, plant.adjacency, plant.reference_gain,
               f_value, d_par)
     shared = (sim.k, sim.ctrl_every or 0, code, flags, c_at, A, lim, D, n_ch, f_kind, f_on, f_onset, f_end, f_mask,
-              d_kind, d_time, sim.h, float(sim.limit), sim.record_every if record else 0)
+              d_kind, d_time, sim.h, float(sim.limit), rec_every)
     N = plant.n_agents
-    run = lambda m: run_kernel(sim, m, _segment, inputs, shared, (N, 3), N * n_ch, 3, _SPLIT_WORK // N)  # noqa: E731
-    return segment_of(sim, n, record, run)
+    acc, codes = stream_inputs(stream, B, metric_row(N, n_ch), sim.record_every, N)
+    acc0 = acc.copy()
+
+    def run(m: int) -> dict:
+        acc[...] = acc0  # a rerun (every member froze early) samples the same steps again
+        return run_kernel(sim, m, _segment, inputs, shared, (N, 3), N * n_ch, 3, _SPLIT_WORK // N, ((acc,), codes))
+
+    return segment_of(sim, n, rec_every > 0, run, rec_every)
 
 
 def _segment(x, gains, q_ref, w_ref, J, J_inv, adj, b_ref, f_value, d_par, frozen, u_held, rec_x, rec_u, rec_c,
-             rec_d, div_step, div_col, n, k0, ctrl_every, law, flags, c_at, A, lim, D, n_ch, f_kind, f_on, f_onset,
-             f_end, f_mask, d_kind, d_time, h, limit, rec_every) -> None:
+             rec_d, div_step, div_col, acc, n, k0, ctrl_every, law, flags, c_at, A, lim, D, n_ch, f_kind, f_on,
+             f_onset, f_end, f_mask, d_kind, d_time, h, limit, rec_every, metrics) -> None:
     """Call :func:`spacecraft_formation_segment` with its one signature: C-contiguous float64
-    arrays (the outputs are written in place and made so by the caller), boolean ``frozen``,
-    int64 index arrays, Python ints and floats (see
+    arrays (the outputs and the metrics' accumulators ``acc`` are written in place and made
+    so by the caller), boolean ``frozen``, int64 index arrays, Python ints and floats (see
     :func:`sim_core.loops.rigid_spacecraft._segment` for why one signature)."""
+    m_every, kinds, pars, m_off, m_len, m_mode, m_comp = metrics
     f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
     i64 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
     spacecraft_formation_segment(
         x, int(n), int(k0), int(ctrl_every), int(law), i64(flags), i64(c_at), f(gains), f(q_ref), f(w_ref), f(adj),
         f(b_ref), f(A), f(lim), f(D), int(n_ch), f(J), f(J_inv), f(f_kind), f(f_on), f(f_onset), f(f_end), f(f_mask),
         f(f_value), i64(d_kind), f(d_par), f(d_time), float(h), float(limit), frozen, u_held, int(rec_every), rec_x,
-        rec_u, rec_c, rec_d, div_step, div_col)
+        rec_u, rec_c, rec_d, div_step, div_col, int(m_every), i64(kinds), f(pars), i64(m_off), i64(m_len),
+        i64(m_mode), i64(m_comp), acc)
 
 
 def warm() -> None:
@@ -128,9 +167,10 @@ def warm() -> None:
     _segment(x, np.ones((1, 5)), x[:, :4].copy(), np.zeros((1, 3)), J, J, np.ones((1, N, N)), np.ones((1, N)),
              np.zeros((1, 0, 3 * N)), np.zeros((1, 0, 3, 3)), np.zeros(1, dtype=bool), np.zeros((1, N, 3)), np.empty((1, 1, x.shape[1])),
              np.empty((1, 1, 3 * N)), np.empty((1, 1, 3 * N)), np.empty((1, 1, 3)), np.full(1, -1, dtype=np.int64),
-             np.zeros(1, dtype=np.int64), 1, 0, 0, SYNC, np.zeros(3, dtype=np.int64), np.array([7 * N, 10 * N]),
-             np.zeros((0, 0)), np.ones(3), np.zeros((0, 0)), 3, np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0),
-             np.zeros((0, 3 * N)), np.zeros(0, dtype=np.int64), np.zeros((0, 2)), 0.05, 1e6, 1)
+             np.zeros(1, dtype=np.int64), np.zeros((1, 0, N_ACC)), 1, 0, 0, SYNC, np.zeros(3, dtype=np.int64),
+             np.array([7 * N, 10 * N]), np.zeros((0, 0)), np.ones(3), np.zeros((0, 0)), 3, np.zeros(0), np.zeros(0),
+             np.zeros(0), np.zeros(0), np.zeros((0, 3 * N)), np.zeros(0, dtype=np.int64), np.zeros((0, 2)), 0.05, 1e6,
+             1, (1, np.zeros(0, dtype=np.int64), np.zeros((0, N_PAR)), *(np.zeros(0, dtype=np.int64),) * 4))
 
 
 @kernel
@@ -156,6 +196,39 @@ def _command(law, flags, c_at, xs, q, w, qr, wr, adj, bb, J, g, out, dxs, S):
         Qp = xs[c_at[0]:c_at[0] + 4 * N].reshape((N, 4))
         dQp = dxs[c_at[0]:c_at[0] + 4 * N].reshape((N, 4))
         abdessameud_tayebi_into(q, qr, Qp, adj, bb, g[0], g[1], g[2], g[3], out, dQp, dq, qjn, Qe, v3)
+
+
+@kernel
+def _signal_row(xs, N, qr, u, ch, dem, n_ch, D, tq, qe, c0, qjn, r3, row):
+    """The signals the metrics may sample, at the step's start (stage 1, state ``xs``, after
+    :func:`_derivative` filled the channels ``ch`` and ``dem``), into ``row`` (laid out as
+    :func:`metric_row`, a block per agent in agent order): each agent's attitude error angle
+    and vector against ``qr``, ω, the torque ``D τ_f`` it takes from its actuators (without
+    the disturbance), its command, its synchronization errors against spacecraft 1 (seed-003
+    P3-P4: ``vec(q_1* ∘ q_j)`` and ``ω_j - R(q_j1)ᵀ ω_1``, as ``Formation.derived_signals``),
+    then the channels delivered and before the faults (``tq``, ``qe``, ``c0``, ``qjn``,
+    ``r3``: scratch)."""
+    q = xs[0:4 * N].reshape((N, 4))
+    w = xs[4 * N:7 * N].reshape((N, 3))
+    c0[0], c0[1], c0[2], c0[3] = q[0, 0], -q[0, 1], -q[0, 2], -q[0, 3]
+    for j in range(N):
+        quat_error_into(q[j], qr, qe)
+        row[j] = quat_angle_of(qe)
+        to_plant_into(ch[j * n_ch:(j + 1) * n_ch], D, tq)
+        quat_multiply_into(c0, q[j], qjn)
+        for i in range(3):
+            row[N + 3 * j + i] = qe[1 + i]
+            row[4 * N + 3 * j + i] = w[j, i]
+            row[7 * N + 3 * j + i] = tq[i]
+            row[10 * N + 3 * j + i] = u[j, i]
+            row[13 * N + 3 * j + i] = qjn[1 + i]
+        qjn[1], qjn[2], qjn[3] = -qjn[1], -qjn[2], -qjn[3]
+        quat_rotate_into(qjn, w[0], r3)
+        for i in range(3):
+            row[16 * N + 3 * j + i] = w[j, i] - r3[i]
+    for i in range(N * n_ch):
+        row[19 * N + i] = ch[i]
+        row[19 * N + N * n_ch + i] = dem[i]
 
 
 @kernel
@@ -190,9 +263,12 @@ def _derivative(xs, dx, u, t, cmd, cfg, P, W):
 @entry
 def spacecraft_formation_segment(x, n, k0, ctrl_every, law, flags, c_at, gains, q_ref, w_ref, adj, b_ref, A, lim, D,
                                  n_ch, J, J_inv, f_kind, f_on, f_onset, f_end, f_mask, f_value, d_kind, d_par, d_time,
-                                 h, limit, frozen, u_held, rec_every, rec_x, rec_u, rec_c, rec_d, div_step, div_col):
-    """``n`` RK4 steps from step ``k0`` for every member of ``x`` (B, n_x), in place. Views
-    are taken outside the step loop: a slice in the loop costs more than the step's math."""
+                                 h, limit, frozen, u_held, rec_every, rec_x, rec_u, rec_c, rec_d, div_step, div_col,
+                                 m_every, kinds, pars, m_off, m_len, m_mode, m_comp, acc):
+    """``n`` RK4 steps from step ``k0`` for every member of ``x`` (B, n_x), in place; every
+    ``m_every``-th step (0: never) the metrics take their stage-1 sample of the signal row
+    (:func:`~sim_core.loops.loop_metrics.sample_row`) into ``acc``. Views are taken outside
+    the step loop: a slice in the loop costs more than the step's math."""
     B, NX = x.shape[0], x.shape[1]
     N = J.shape[1]
     xs = np.empty(NX)
@@ -208,8 +284,13 @@ def spacecraft_formation_segment(x, n, k0, ctrl_every, law, flags, c_at, gains, 
     q_at = np.arange(0, 4 * N, 4)
     cfg = (law, flags, c_at, n_ch, N)
     sampled = ctrl_every > 0
+    row = np.empty(19 * N + 2 * N * max(n_ch, 1))
+    tq, qe, c0, qjn, r3 = np.empty(3), np.empty(4), np.empty(4), np.empty(4), np.empty(3)
+    dem = W[3]
+    no_exc, none = np.zeros((0, N_EXC)), np.zeros(0, dtype=np.int64)  # the formation samples no excursion
     for b in range(B):
         xb = x[b]
+        acc_b = acc[b]
         P = (gains[b], q_ref[b], w_ref[b], J[b], J_inv[b], adj[b], b_ref[b], A, lim, D, on, f_kind, f_mask, f_value[b],
              d_kind, d_par[b], d_time, scratch)
         us = u_held[b] if sampled else u
@@ -223,6 +304,9 @@ def spacecraft_formation_segment(x, n, k0, ctrl_every, law, flags, c_at, gains, 
                 ts = t + stage_state_into(xs, xb, ks, s, h)
                 _derivative(xs, ks[s], us, ts, not sampled or (s == 0 and k % ctrl_every == 0), cfg, P, W)
                 if s == 0:
+                    if m_every > 0 and k % m_every == 0:
+                        _signal_row(xb, N, q_ref[b], us, ch, dem, n_ch, D, tq, qe, c0, qjn, r3, row)
+                        sample_row(row, t, kinds, pars, acc_b, m_off, m_len, m_mode, m_comp, no_exc, none, none, none)
                     if rec_every > 0 and k % rec_every == 0:
                         record_into(rec_x[b, r], rec_u[b, r], rec_c[b, r], rec_d[b, r], xb, us_flat, ch, d)
                         r += 1
