@@ -92,9 +92,9 @@ def test_concurrent_cold_starts_all_succeed(cold_starts, tmp_path):
     home = tmp_path / "home"
     shutil.copytree(built, home)
     env = _env(home)
-    then = [_start(PEER, env), _start("demos/quadrotor_step", env)]
+    then = [_start(PEER, env), _start("hu2011/normal", env)]
     _assert_peer(_finish(then[0], "later peer")["summary"], "later peer")
-    assert _finish(then[1], "quadrotor")["summary"]["status"] == "done"
+    assert _finish(then[1], "fault-tolerant")["summary"]["status"] == "done"
     # the cache lives in the user's cache folder, sealed by its manifest, never in the tree
     (d,) = _kernel_dirs(home)
     assert (d / "MANIFEST.json").exists() and any(d.rglob("*.nbi"))
@@ -163,20 +163,20 @@ def test_flipped_byte_in_a_loop_rebuilds_that_loop_only(sealed_cache, tmp_path):
 
 def test_leftovers_of_a_killed_loop_build_are_never_loaded(sealed_cache, tmp_path):
     """A loop's files without their manifest (its build was killed after numba wrote them):
-    here another function's machine code under the quadrotor loop's names, which would crash a
-    process that loaded it. The run removes them and builds the loop."""
+    here another function's machine code under the fault-tolerant loop's names, which would
+    crash a process that loaded it. The run removes them and builds the loop."""
     d = _copy_of(sealed_cache, tmp_path / "home")
     rigid = _data_files(d, "rigid_spacecraft")[-1]
     index = rigid.with_name(rigid.name.replace(".1.nbc", ".nbi"))
     for f in (rigid, index):
-        (f.parent / f.name.replace("rigid_spacecraft", "quadrotor_attitude")).write_bytes(f.read_bytes())
-    assert _data_files(d, "quadrotor_attitude")  # planted where the quadrotor loop's files go
+        (f.parent / f.name.replace("rigid_spacecraft", "fault_tolerant_spacecraft")).write_bytes(f.read_bytes())
+    assert _data_files(d, "fault_tolerant_spacecraft")  # planted where the fault-tolerant loop's files go
     core = (d / "MANIFEST.json").read_bytes()
-    r = _finish(_start("demos/quadrotor_step", _env(tmp_path / "home")), "run over a killed loop build")
+    r = _finish(_start("hu2011/normal", _env(tmp_path / "home")), "run over a killed loop build")
     assert r["summary"]["status"] == "done" and r["summary"]["compiled"] is True
     assert "moved aside" not in r["stderr"] and (d / "MANIFEST.json").read_bytes() == core
     state = _sealed_by_part(tmp_path / "home")
-    assert [state[k] for k in ("core", "rigid_spacecraft", "quadrotor_attitude")] == [None] * 3, state
+    assert [state[k] for k in ("core", "rigid_spacecraft", "fault_tolerant_spacecraft")] == [None] * 3, state
 
 
 def test_flipped_byte_in_cache_is_rebuilt(sealed_cache, tmp_path):
@@ -338,11 +338,11 @@ def test_two_loops_built_at_once_leave_the_cache_sealed(sealed_cache, tmp_path):
     home = tmp_path / "home"
     d = _copy_of(sealed_cache, home)
     before = (d / "MANIFEST.json").read_bytes()
-    procs = [_start(s, _env(home)) for s in ("demos/quadrotor_step", "demos/formation_sync")]
+    procs = [_start(s, _env(home)) for s in ("hu2011/normal", "demos/formation_sync")]
     for p in procs:
         assert _finish(p, "a run building its loop")["summary"]["compiled"] is True
     state = _sealed_by_part(home)
-    sealed = ("core", "rigid_spacecraft", "quadrotor_attitude", "spacecraft_formation")
+    sealed = ("core", "rigid_spacecraft", "fault_tolerant_spacecraft", "spacecraft_formation")
     assert [state[k] for k in sealed] == [None] * len(sealed), state
     assert (d / "MANIFEST.json").read_bytes() == before
 
