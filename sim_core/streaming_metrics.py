@@ -387,6 +387,8 @@ class MetricStream:
         if missing:
             m = missing[0]
             raise KeyError(f"metric {m.name!r}: signal {m.signal!r} is not recorded; recorded: {sorted(signals)}")
+        for m in self.metrics:
+            check_pick(m, signals[m.signal].shape[2:])
         if self.streamed:
             B = next(iter(signals.values())).shape[0]
             Y = np.stack([_series(m, signals[m.signal]) for m in self.streamed], axis=1)
@@ -455,6 +457,25 @@ class MetricStream:
         _feed_excursion_block(work, X)
         if work is not acc:
             acc[...] = work
+
+
+def check_pick(metric, shape: tuple[int, ...]) -> None:
+    """Raise ``KeyError`` naming the metric, its field and the signal's shape when it picks an
+    agent or a component that a signal of per-sample shape ``shape`` does not have (numpy's
+    indexing, so counting from the end is allowed)."""
+    dims = list(shape)
+    if metric.agent is not None:
+        picked = [metric.agent] if isinstance(metric.agent, int) else list(metric.agent)
+        n = dims[0] if dims else 0
+        if not picked or any(not -n <= a < n for a in picked):
+            raise KeyError(f"metric {metric.name!r}: agent {metric.agent} is out of range; signal "
+                           f"{metric.signal!r} has {n} agents (shape {tuple(shape)})")
+        dims = dims[1:] if isinstance(metric.agent, int) else [len(picked)] + dims[1:]
+    if metric.component is not None and dims:
+        n = dims[-1]
+        if not -n <= metric.component < n:
+            raise KeyError(f"metric {metric.name!r}: component {metric.component} is out of range; signal "
+                           f"{metric.signal!r} has {n} components (shape {tuple(shape)})")
 
 
 def _series(metric, x: np.ndarray) -> np.ndarray:

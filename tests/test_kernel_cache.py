@@ -218,7 +218,10 @@ def test_foreign_cache_file_is_rebuilt(sealed_cache, tmp_path):
     files with their manifests alike (kernel_cache._compare), and a loop's rebuild is the
     shorter one (the core's own rebuild on a spoilt file: test_flipped_byte_in_cache_is_rebuilt)."""
     d = _copy_of(sealed_cache, tmp_path / "home")
-    nbi = next(f for f in d.rglob("*.nbi") if f.name.startswith("rigid_spacecraft."))
+    from sim_core.kernel_cache import _part_of
+
+    # the loop's own index (sim_core/plants/rigid_spacecraft.py's kernels are the core's)
+    nbi = next(f for f in d.rglob("*.nbi") if _part_of(f.relative_to(d).as_posix()) == "rigid_spacecraft")
     stray = nbi.parent / nbi.name.replace("rigid_spacecraft.", "rigid_spacecraft.stray_", 1)
     stray.write_bytes(nbi.read_bytes())
     core = (d / "MANIFEST.json").read_bytes()

@@ -331,6 +331,41 @@ def test_a_metric_the_loop_cannot_read_sends_the_run_to_the_block_feed():
             np.testing.assert_allclose(fast.metrics[k], slow.metrics[k], rtol=1e-12, atol=1e-14, err_msg=k)
 
 
+_BAD_PICK = """
+import json, sys
+from sim_core import catalog
+from sim_core.scenario import ScenarioError, apply_overrides, read_document
+from sim_core.simulation import Simulation
+sid, duration, metric = sys.argv[1], float(sys.argv[2]), json.loads(sys.argv[3])
+doc = apply_overrides(read_document(catalog.resolve(sid)), {"integrator.duration": duration})
+doc["metrics"] = list(doc.get("metrics") or []) + [dict(metric, name="bad")]
+try:
+    Simulation.from_document(doc, members=2).run()
+    print("ran")
+except ScenarioError as e:
+    print("error:", e)
+"""
+
+
+@pytest.mark.parametrize("sid, duration, metric", [
+    ("demos/quadrotor_step", 0.5, {"kind": "max", "signal": "euler_error", "component": 10**9}),
+    ("hu2017/case_c", 2.0, {"kind": "max", "signal": "omega", "component": 3}),
+    ("dong2016/dff", 5.0, {"kind": "crossing", "signal": "position_error", "component": 10**9}),
+    ("mehrabian2015/formation", 5.0, {"kind": "max_abs", "signal": "torque", "agent": 0, "component": 10**9}),
+    ("mehrabian2015/formation", 5.0, {"kind": "max_abs", "signal": "torque", "agent": [3, 4]}),
+])
+def test_a_metric_picking_what_its_signal_lacks_is_a_clear_error(sid, duration, metric):
+    """A metric's component or agent beyond its signal: the compiled loops index their signal
+    row unchecked, so such a metric is never read there (it segfaulted the process before);
+    the run stops at its first samples with an error naming the metric, the field and the
+    signal's shape. In a process of its own, so a crash fails the test, not the suite."""
+    out = subprocess.run([sys.executable, "-c", _BAD_PICK, sid, str(duration), json.dumps(metric)],
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, f"exit {out.returncode}: {out.stderr[-1500:]}"
+    field = "agent" if "component" not in metric else "component"
+    assert "metric 'bad'" in out.stdout and f"{field} " in out.stdout and "out of range" in out.stdout, out.stdout
+
+
 def test_a_segment_cut_short_by_every_member_diverging_samples_its_steps_once():
     """When every member of a fault-tolerant batch diverges early in a segment, the segment
     is run again up to the last divergence; the metrics the loop sampled in the first run are

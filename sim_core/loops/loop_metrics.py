@@ -44,21 +44,29 @@ def in_loop(stream: MetricStream, row: Mapping[str, tuple[int, int]], euler_path
             return False
     if len({row[m.signal][1] for m in stream.paths if m.kind == "path_length"}) > 1:
         return False
-    if not all(m.signal in row and m.agent is None for m in stream.excursions):
+    if not all(m.signal in row and m.agent is None and _component_in(m, row[m.signal][1])
+               for m in stream.excursions):
         return False
-    return all(m.signal in row and _agents_in_loop(m, agents) for m in stream.streamed)
+    return all(m.signal in row and _agents_in_loop(m, row[m.signal][1], agents) for m in stream.streamed)
 
 
-def _agents_in_loop(m, agents: int | None) -> bool:
-    """Whether the loop reads what a streamed metric picks of its signal: every agent (or a
-    signal without agents) whole, or one run of agents (:func:`_agent_run`), a component
-    only of a single agent."""
+def _component_in(m, width: int) -> bool:
+    """Whether a metric's component (if it picks one) is one of the ``width`` the loop's row
+    holds for its signal: the kernels index the row unchecked, so any other (a negative one,
+    one past the signal) goes to the block feed, whose numpy indexing checks it."""
+    return m.component is None or 0 <= m.component < width
+
+
+def _agents_in_loop(m, width: int, agents: int | None) -> bool:
+    """Whether the loop reads what a streamed metric picks of its signal (``width`` values in
+    the row): every agent (or a signal without agents) whole, or one run of agents
+    (:func:`_agent_run`), a component only of a single agent."""
     if agents is None:
-        return m.agent is None
+        return m.agent is None and _component_in(m, width)
     if m.agent is None:
         return m.component is None
     run = _agent_run(m.agent, agents)
-    return run is not None and (m.component is None or run[1] == 1)
+    return run is not None and (m.component is None or (run[1] == 1 and _component_in(m, width // agents)))
 
 
 def _agent_run(agent: int | list[int], agents: int) -> tuple[int, int] | None:
