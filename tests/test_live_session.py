@@ -52,17 +52,12 @@ def test_a_frame_crosses_to_the_server_as_strict_json_text_decoded_only_when_ask
     assert relay.frame["step"] == 8  # a new frame's text is decoded anew
 
 
-#: s a blocking wait in the tests below may take before the test fails as hung (a guard
-#: against a deadlock, not a measure of speed: bench/ measures that)
-HANG_GUARD = 600.0
-
-
 def test_a_command_brings_the_frame_that_answers_it_forward(scenario_doc, monkeypatch):
     """A session waits for its next frame on its command pipe: a command wakes it, and the
     frame that shows the command's effect goes out then, not at the frame schedule. The
-    schedule here is one frame a day, longer than every wait below together, so after the
-    first frame only the command can have brought one (the waits are hang guards, not
-    timings)."""
+    schedule here is one frame a day, so after the first frame only the command can have
+    brought one. The waits block without a time limit: the suite's hang guard
+    (pyproject.toml's pytest ``timeout``) fails the test if nothing ever comes."""
     import multiprocessing as mp
     import threading
 
@@ -75,20 +70,18 @@ def test_a_command_brings_the_frame_that_answers_it_forward(scenario_doc, monkey
     loop = threading.Thread(target=s.serve_forever, daemon=True)
     loop.start()
     try:
-        assert there.poll(HANG_GUARD)
         first = there.recv()
         assert first["type"] == "frame" and '"playing":true' in first["json"]
         there.send({"cmd": "pause", "id": 1})
         got = []
         while not any(m["type"] == "frame" for m in got):
-            assert there.poll(HANG_GUARD), f"no frame answered the command (received {got})"
             got.append(there.recv())
         assert got[0]["type"] == "reply" and got[0]["id"] == 1 and got[0]["ok"]
         frame = next(m for m in got if m["type"] == "frame")
         assert '"playing":false' in frame["json"]
     finally:
         there.send({"cmd": "shutdown"})
-        loop.join(HANG_GUARD)
+        loop.join()
         for srv in s.servers:
             srv.stop()
     assert not loop.is_alive()
