@@ -36,32 +36,13 @@ def lab(tmp_path_factory):
     s.stop()
 
 
-def low_priority_chromium(folder: Path) -> Path:
-    """A launcher for :data:`CHROMIUM` at nice 10, written into ``folder``.
-
-    Software GL (SwiftShader) draws a live scene as fast as the CPU allows: a page left open
-    keeps both cores busy at a few frames a second, and Chromium raises its GPU process to
-    nice -8 where it may (as root), above every other test the suite runs meanwhile. At
-    nice 10, and as root without the right to raise its priority again (``setpriv`` drops
-    CAP_SYS_NICE, which any ordinary user lacks anyway), it draws with the CPU the other
-    tests leave; the lab's own processes (the server, its live sessions) keep theirs."""
-    cmd = f'nice -n 10 "{CHROMIUM}" "$@"'
-    if os.geteuid() == 0 and shutil.which("setpriv"):
-        cmd = "setpriv --bounding-set -sys_nice --inh-caps -sys_nice " + cmd
-    path = folder / "chromium-low-priority"
-    path.write_text(f"#!/bin/sh\nexec {cmd}\n")
-    path.chmod(0o755)
-    return path
-
-
 @pytest.fixture(scope="module")
-def browser(tmp_path_factory):
+def browser():
     from playwright.sync_api import sync_playwright
 
     assert Path(CHROMIUM).exists(), f"Debian's chromium is needed at {CHROMIUM} (apt-get install chromium)"
-    exe = low_priority_chromium(tmp_path_factory.mktemp("chromium"))
     with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=str(exe), args=ARGS)
+        b = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
         yield b
         b.close()
 
