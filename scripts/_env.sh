@@ -42,10 +42,7 @@ use_env() {
      { [ -n "$extra" ] || [ "$(cat "$stamp_dir/test.stamp" 2>/dev/null)" != "$(_stamp_of test "$PY")" ]; }; then
     spec="."; [ -n "$extra" ] && spec=".[$extra]"
     echo "installing Attitude Lab ($spec) into $venv" >&2
-    # --no-compile: Python compiles a module's bytecode the first time it is imported (atomically,
-    # so processes started at once are safe), instead of pip compiling every file of every
-    # package up front; a fresh install with the test extra took 61 s instead of 84 s
-    "$PY" -m pip install -q --no-compile --disable-pip-version-check -e "$spec" || return 1
+    "$PY" -m pip install -q --disable-pip-version-check -e "$spec" || return 1
     echo "$want" >"$stamp_dir/$extra.stamp"
   fi
   if command -v flock >/dev/null 2>&1; then
