@@ -334,7 +334,8 @@ def test_a_link_or_a_foreign_page_cannot_open_sessions(lab_server):
     share = httpx.post(f"{srv.url}/api/share", json={"scenario": SLEW}).json()
     assert httpx.get(f"{srv.url}/s/{share['id']}").status_code == 200
     assert httpx.post(f"{srv.url}/s/{share['id']}", headers={"Origin": "http://evil.example"}).status_code == 403
-    assert httpx.post(f"{srv.url}/live/new", data={"scenario": SLEW}, headers={"Origin": srv.url}).status_code == 303
+    assert httpx.post(f"{srv.url}/live/new", data={"scenario": SLEW}, headers={"Origin": srv.url},
+                      timeout=60).status_code == 303  # starts a session process, as helpers.open_session
 
 
 # ------------------------------------------------------------------------------ 8. stored checksums
