@@ -74,8 +74,11 @@ def verify_rows(*refs: str) -> list[dict]:
 
 
 def open_session(url: str, scenario: str = "demos/quadrotor_step", **fields) -> tuple[str, str]:
-    """Open a live session as the gallery's button does (a POST) and return (id, token)."""
-    r = httpx.post(f"{url}/live/new", data={"scenario": scenario, **fields}, timeout=60)
+    """Open a live session as the gallery's button does (a POST) and return (id, token). The
+    POST starts a session process, which takes as long as the machine needs: it waits without
+    a time limit (the suite's hang guard, pyproject.toml's pytest ``timeout``, fails a test
+    that never gets an answer)."""
+    r = httpx.post(f"{url}/live/new", data={"scenario": scenario, **fields}, timeout=None)
     assert r.status_code == 303, r.text
     sid, token = r.headers["location"].split("/live/")[1].split("?token=")
     return sid, token

@@ -334,8 +334,9 @@ def test_a_link_or_a_foreign_page_cannot_open_sessions(lab_server):
     share = httpx.post(f"{srv.url}/api/share", json={"scenario": SLEW}).json()
     assert httpx.get(f"{srv.url}/s/{share['id']}").status_code == 200
     assert httpx.post(f"{srv.url}/s/{share['id']}", headers={"Origin": "http://evil.example"}).status_code == 403
+    # starts a session process: no time limit, as helpers.open_session
     assert httpx.post(f"{srv.url}/live/new", data={"scenario": SLEW}, headers={"Origin": srv.url},
-                      timeout=60).status_code == 303  # starts a session process, as helpers.open_session
+                      timeout=None).status_code == 303
 
 
 # ------------------------------------------------------------------------------ 8. stored checksums

@@ -29,7 +29,7 @@ def test_share_ids_stable_and_canonical(lab_server, scenario_doc):
     again = httpx.post(f"{srv.url}/api/share", json=body).json()
     assert again["id"] == a["id"] and httpx.get(f"{srv.url}/api/share/{a['id']}").json() == got
     assert httpx.get(f"{srv.url}/s/{a['id']}").status_code == 200  # a page with a start button
-    opened = httpx.post(f"{srv.url}/s/{a['id']}", timeout=60)  # opens a live session replaying it
+    opened = httpx.post(f"{srv.url}/s/{a['id']}", timeout=None)  # opens a live session replaying it
     assert opened.status_code == 303 and opened.headers["location"].startswith("/live/")
     assert httpx.get(f"{srv.url}/api/share/0000").status_code == 404
 
