@@ -75,13 +75,15 @@ class LabClient:
                 if line.startswith("data: "):
                     yield json.loads(line[6:])
 
-    def wait(self, job_id: str, timeout: float = 3600.0, poll: float = 0.2) -> dict:
-        end = time.monotonic() + timeout
+    def wait(self, job_id: str, timeout: float | None = None, poll: float = 0.2) -> dict:
+        """The job's info once it has ended; ``timeout`` seconds, if given, bounds the wait
+        (``TimeoutError``), else it waits for as long as the job runs."""
+        end = None if timeout is None else time.monotonic() + timeout
         while True:
             info = self.job(job_id)
             if info["status"] in ("done", "failed", "cancelled", "diverged"):
                 return info
-            if time.monotonic() > end:
+            if end is not None and time.monotonic() > end:
                 raise TimeoutError(f"job {job_id} still {info['status']} after {timeout} s")
             time.sleep(poll)
 

@@ -18,11 +18,10 @@ def free_port() -> int:
 
 
 class LabServer:
-    def __init__(self, data: Path, *args: str, env: dict[str, str] | None = None, start_timeout: float = 30.0):
+    def __init__(self, data: Path, *args: str, env: dict[str, str] | None = None):
         self.data = data
         self.args = list(args)
         self.env = env
-        self.start_timeout = start_timeout
         self.port = free_port()
         self.url = f"http://127.0.0.1:{self.port}"
         self.proc = None
@@ -31,16 +30,17 @@ class LabServer:
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "attlab.cli", "serve", "--port", str(self.port), "--data", str(self.data), *self.args],
             stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, start_new_session=True, env=self.env)
-        end = time.monotonic() + self.start_timeout
-        while time.monotonic() < end:
+        # it waits as long as the server takes to start (building kernels on a cold cache can take
+        # minutes): pytest's timeout is the hang guard, and an exited server fails at once
+        while True:
             if self.proc.poll() is not None:
                 raise RuntimeError(f"server exited with {self.proc.returncode}")
             try:
-                if httpx.get(self.url + "/api/scenarios", timeout=1).status_code == 200:
+                if httpx.get(self.url + "/api/scenarios", timeout=10).status_code == 200:
                     return self
             except httpx.HTTPError:
-                time.sleep(0.1)
-        raise RuntimeError("server did not start")
+                pass
+            time.sleep(0.1)
 
     def kill(self) -> None:
         """SIGKILL the server and every process it started (its workers)."""
@@ -62,6 +62,21 @@ class LabServer:
                 os.killpg(self.proc.pid, signal.SIGKILL)
             except ProcessLookupError:
                 pass
+
+
+def wait_until(condition, what: str, poll: float = 0.1, give_up=None):
+    """Poll ``condition()`` until it returns something truthy, and return that. There is no time
+    limit: a state that never comes is stopped by the suite's hang guard (pyproject.toml's pytest
+    ``timeout``), so no test bounds how fast anything happens (speed is bench/'s). ``give_up()``,
+    when given and truthy, fails at once with ``what`` (e.g. the process that should get there
+    has exited)."""
+    while True:
+        v = condition()
+        if v:
+            return v
+        if give_up is not None and give_up():
+            raise AssertionError(f"gave up waiting for {what}")
+        time.sleep(poll)
 
 
 def verify_rows(*refs: str) -> list[dict]:

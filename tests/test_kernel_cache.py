@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 
 from tests.conftest import ROOT
+from tests.helpers import wait_until
 
 PEER = "peers/basilisk_mrp_feedback"
 # Basilisk's own final attitude for the peer scenario (tests/test_basilisk_crosscheck.py runs
@@ -235,9 +236,9 @@ def test_foreign_cache_file_is_rebuilt(sealed_cache, tmp_path):
 def test_build_killed_half_way_is_rebuilt(tmp_path):
     home = tmp_path / "home"
     p = _start(PEER, _env(home))
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and not list((home / "attitude-lab" / "kernels").glob("*/*/*.nbi")):
-        time.sleep(0.05)  # kill it once it has started writing the cache
+    # kill it once it has started writing the cache
+    wait_until(lambda: list((home / "attitude-lab" / "kernels").glob("*/*/*.nbi")), "the build to write the cache",
+               poll=0.05, give_up=lambda: p.poll() is not None)
     p.send_signal(signal.SIGKILL)
     p.wait(timeout=30)
     (d,) = _kernel_dirs(home)

@@ -12,6 +12,7 @@ import pytest
 from sim_core.catalog import entries
 from sim_core.math import mrp_from_quat
 from tests.e2e.conftest import ACTION_TIMEOUT, ARTIFACTS
+from tests.helpers import wait_until
 
 VIEW_TIMEOUT = 60_000  # ms: the Viser client compiles its shaders in software
 
@@ -20,14 +21,9 @@ def state(lab, sid):
     return httpx.get(f"{lab.url}/api/live/{sid}").json()
 
 
-def wait_for(fn, timeout=30.0, what="condition"):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        v = fn()
-        if v:
-            return v
-        time.sleep(0.2)
-    raise AssertionError(f"timed out waiting for {what}")
+def wait_for(fn, what="condition"):
+    """``fn()`` once it is truthy, waiting without a time limit (pytest's timeout is the hang guard)."""
+    return wait_until(fn, what, poll=0.2)
 
 
 def command(lab, sid, token, **cmd):
@@ -127,7 +123,7 @@ def test_panel_fault_controller_share_and_presenter(page, browser, lab):
     # run to the end fast, share, and open the share link in a new page
     command(lab, sid, token, cmd="speed", value=100)
     command(lab, sid, token, cmd="play")
-    final = wait_for(lambda: (lambda s: s if s["status"] == "finished" else None)(state(lab, sid)), timeout=60,
+    final = wait_for(lambda: (lambda s: s if s["status"] == "finished" else None)(state(lab, sid)),
                      what="the run to finish")
     page.locator("#share-btn").click()
     url = wait_for(lambda: page.locator("#share-url").inner_text().strip(), what="the share url")
@@ -140,7 +136,7 @@ def test_panel_fault_controller_share_and_presenter(page, browser, lab):
     sid2, token2 = other.url.split("/live/")[1].split("?token=")
     assert sid2 != sid
     command(lab, sid2, token2, cmd="speed", value=100)
-    replay = wait_for(lambda: (lambda s: s if s["status"] == "finished" else None)(state(lab, sid2)), timeout=60,
+    replay = wait_for(lambda: (lambda s: s if s["status"] == "finished" else None)(state(lab, sid2)),
                       what="the replay to finish")
     assert [(e["t"], e["path"], e["value"]) for e in replay["events"]] == \
            [(e["t"], e["path"], e["value"]) for e in final["events"]]

@@ -5,7 +5,6 @@ import asyncio
 import json
 import os
 import signal
-import time
 
 import httpx
 import pytest
@@ -80,9 +79,8 @@ def test_lab_full_and_idle_reaping(server):
     b, _ = open_session(srv)
     r = httpx.post(f"{srv.url}/live/new", data={"scenario": "demos/quadrotor_step"})
     assert r.status_code == 503 and "The lab is full" in r.text
-    end = time.monotonic() + 20
-    while time.monotonic() < end and httpx.get(f"{srv.url}/api/live/{a}").json()["alive"]:
-        time.sleep(0.5)
+    helpers.wait_until(lambda: not httpx.get(f"{srv.url}/api/live/{a}").json()["alive"], "the idle session to be reaped",
+                       poll=0.5)
     st = httpx.get(f"{srv.url}/api/live/{a}").json()
     assert not st["alive"] and "idle" in st["ended"]
     c, _ = open_session(srv)  # room again
@@ -112,12 +110,9 @@ def test_dead_session_is_reported_and_restarts_from_its_timeline(server):
     assert not st["alive"]
     r = httpx.post(f"{srv.url}/api/live/{sid}/restart", params={"token": token}, timeout=60).json()
     new_sid, new_token = r["url"].split("/live/")[1].split("?token=")
-    end = time.monotonic() + 15  # the replay applies the event when its time comes
-    while time.monotonic() < end:
-        st2 = httpx.get(f"{srv.url}/api/live/{new_sid}").json()
-        if st2["events"]:
-            break
-        time.sleep(0.2)
+    # the replay applies the event when its time comes
+    st2 = helpers.wait_until(lambda: (lambda s: s if s["events"] else None)(httpx.get(f"{srv.url}/api/live/{new_sid}").json()),
+                             "the replayed event", poll=0.2)
     assert st2["alive"]
     assert [e["path"] for e in st2["events"]] == ["faults.rotor1_weak.enabled"]
     assert st2["switches"]["faults.rotor1_weak.enabled"] is True

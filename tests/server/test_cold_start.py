@@ -9,21 +9,21 @@ import httpx
 import numpy as np
 
 from server.client import LabClient
-from tests.helpers import LabServer, open_session
+from tests.helpers import LabServer, open_session, wait_until
 from tests.test_kernel_cache import PEER, Q_BASILISK
 
 
 def test_cold_cache_server_completes_twenty_concurrent_jobs(tmp_path):
     env = {k: v for k, v in os.environ.items() if k not in ("ATTLAB_CACHE_DIR", "NUMBA_CACHE_DIR")}
     cache = tmp_path / "cache"
-    srv = LabServer(tmp_path / "data", "--workers", "2", "--cache-dir", str(cache), env=env, start_timeout=300).start()
+    srv = LabServer(tmp_path / "data", "--workers", "2", "--cache-dir", str(cache), env=env).start()
     try:
         lab = LabClient(srv.url)
         members = [1 + i % 3 for i in range(20)]
         with ThreadPoolExecutor(8) as pool:
             jobs = list(pool.map(lambda i: LabClient(srv.url).submit(PEER, members=members[i], seed=i), range(20)))
         for job, m in zip(jobs, members):
-            info = lab.wait(job, timeout=300)
+            info = lab.wait(job)
             assert info["status"] == "done", info
             q = np.asarray(lab.signals(job, signals=["q"])["q"])
             assert q.shape[0] == m and np.isfinite(q).all()
@@ -67,7 +67,7 @@ def test_a_stopped_server_stops_its_loop_builder_and_the_cache_stays_usable(tmp_
 
     env = {k: v for k, v in os.environ.items() if k not in ("ATTLAB_CACHE_DIR", "NUMBA_CACHE_DIR")}
     cache = tmp_path / "cache"
-    srv = LabServer(tmp_path / "data", "--cache-dir", str(cache), env=env, start_timeout=300).start()
+    srv = LabServer(tmp_path / "data", "--cache-dir", str(cache), env=env).start()
     try:
         pids = _builders(cache)
         assert len(pids) == 1, pids  # building, the default scenario's loop first
@@ -84,10 +84,8 @@ def test_a_stopped_server_stops_its_loop_builder_and_the_cache_stays_usable(tmp_
         assert all(np.isfinite(v).all() for v in map(np.asarray, state["signals"].values()))
         srv.proc.send_signal(signal.SIGINT)  # the server only, as a terminal's Ctrl-C reaches uvicorn
         srv.proc.wait(timeout=30)
-        end = time.monotonic() + 10
-        while time.monotonic() < end and _builders(cache):
-            time.sleep(0.1)
-        assert _builders(cache) == []
+        # the builder it started goes with it (were it left behind, this waits until pytest's timeout)
+        wait_until(lambda: _builders(cache) == [], "the server's loop builder to exit")
     finally:
         srv.stop()
     r = subprocess.run([sys.executable, "-m", "attlab.cli", "run", "hu2017/case_c", "--json", "--cache-dir", str(cache)],

@@ -5,7 +5,6 @@ import signal
 import sqlite3
 import subprocess
 import sys
-import time
 
 import httpx
 import numpy as np
@@ -13,6 +12,7 @@ import pytest
 
 from server.client import LabClient
 from server.storage import sha256_file
+from tests.helpers import wait_until
 
 PEER = "peers/basilisk_mrp_feedback"
 # a sensor model keeps the peer out of the compiled loop, so the job steps in Python and runs
@@ -20,14 +20,14 @@ PEER = "peers/basilisk_mrp_feedback"
 SLOW = {"sensors.rate_gyro.noise_std": 0.0}
 
 
-def wait_running(lab, job, timeout=30):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
+def wait_running(lab, job):
+    """The job's info once a worker runs it; fails at once if it ended without running."""
+    def running():
         info = lab.job(job)
-        if info["status"] == "running" and info["workers"]:
-            return info
-        time.sleep(0.05)
-    raise AssertionError(f"job {job} never ran: {lab.job(job)}")
+        if info["status"] in ("done", "failed", "cancelled", "diverged"):
+            raise AssertionError(f"job {job} ended before it was seen running: {info}")
+        return info if info["status"] == "running" and info["workers"] else None
+    return wait_until(running, f"job {job} to run", poll=0.05)
 
 
 def test_killed_worker_fails_only_its_job(lab_server):
@@ -102,7 +102,7 @@ def test_unwritable_data_dir_is_a_clear_startup_error(tmp_path):
     target = tmp_path / "file-not-dir"
     target.write_text("x")
     r = subprocess.run([sys.executable, "-m", "attlab.cli", "serve", "--port", "0", "--data", str(target)],
-                       capture_output=True, text=True, timeout=60)
+                       capture_output=True, text=True)
     assert r.returncode == 2 and "data directory" in r.stderr
 
 
@@ -139,8 +139,8 @@ def test_data_dir_failure_on_a_job_is_a_clear_error(lab_server, tmp_path):
 
     shutil.rmtree(job_dir)
     job_dir.write_text("not a directory")
-    info = lab.wait(victim, timeout=60)
+    info = lab.wait(victim)
     assert info["status"] == "failed" and "cannot" in info["error"] and victim in info["error"]
-    assert lab.wait(blocker, timeout=60)["status"] == "done"  # the others are not affected
+    assert lab.wait(blocker)["status"] == "done"  # the others are not affected
     assert spec is not None
-    assert lab.wait(lab.submit(PEER, overrides={"integrator.duration": 1.0}), timeout=60)["status"] == "done"
+    assert lab.wait(lab.submit(PEER, overrides={"integrator.duration": 1.0}))["status"] == "done"

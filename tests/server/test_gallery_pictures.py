@@ -66,8 +66,7 @@ gp.draw = counting
 path = catalog.resolve({SCENARIO!r})
 import os, sys
 open(os.path.join({str(tmp_path)!r}, f"ready.{{os.getpid()}}"), "w").close()
-end = time.time() + 30
-while len(list(Path({str(tmp_path)!r}).glob("ready.*"))) < 2 and time.time() < end:  # both imported: go
+while len(list(Path({str(tmp_path)!r}).glob("ready.*"))) < 2:  # both imported: go
     time.sleep(0.002)
 data, cached = gp.picture(path, Path({str(tmp_path)!r}))
 print("hit" if cached else "miss", len(data))

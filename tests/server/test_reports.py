@@ -2,13 +2,12 @@
 data folder build a report once, and a build killed half-way leaves no half report."""
 
 import os
-import time
 from pathlib import Path
 
 import httpx
 import yaml
 
-from tests.helpers import LabServer
+from tests.helpers import LabServer, wait_until
 
 TINY = """
 name: tiny_case
@@ -42,20 +41,16 @@ def test_report_builds_in_the_background_once(tmp_path):
     stale = data / "reports" / ".tiny.building"
     stale.mkdir(parents=True)
     (stale / "index.html").write_text("half")
-    a = LabServer(data, env=env, start_timeout=90).start()
-    b = LabServer(data, env=env, start_timeout=90).start()
+    a = LabServer(data, env=env).start()
+    b = LabServer(data, env=env).start()
     try:
         url = "/reports/tiny/index.html"
         first = httpx.get(a.url + url, timeout=10)
         assert first.status_code == 202 and "being built" in first.text  # answered, not built, in the request
         other = httpx.get(b.url + url, timeout=10)  # building elsewhere, or already built: never a half report
         assert other.status_code in (200, 202) and "half" not in other.text
-        end = time.monotonic() + 120
-        while time.monotonic() < end:
-            r = httpx.get(a.url + url, timeout=10)
-            if r.status_code == 200:
-                break
-            time.sleep(0.5)
+        r = wait_until(lambda: (lambda r: r if r.status_code == 200 else None)(httpx.get(a.url + url, timeout=10)),
+                       "the report to be built", poll=0.5)
         assert r.status_code == 200 and "energy-positive" in r.text and "half" not in r.text
         assert httpx.get(b.url + url, timeout=10).text == r.text  # one report, served by both
         reports = data / "reports"

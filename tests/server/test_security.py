@@ -62,12 +62,11 @@ async def _viser_attack(url: str, headers: dict | None = None) -> str:
         return f"refused: {e}"
     async with ws:
         uuids: dict[str, str] = {}
-        end = time.monotonic() + 8
-        while time.monotonic() < end and len(uuids) < 3:
+        # read until the three controls have come (a Viser server sends its whole GUI on
+        # connecting) or the connection closes; pytest's timeout guards against neither
+        while len(uuids) < 3:
             try:
-                raw = await asyncio.wait_for(ws.recv(), 1.0)
-            except asyncio.TimeoutError:
-                continue
+                raw = await ws.recv()
             except websockets.ConnectionClosed as e:
                 return f"closed: {e}"
             for m in _viser_messages(raw):
@@ -136,10 +135,7 @@ def test_the_control_token_opens_the_panel_through_the_proxy(lab_server):
     assert httpx.get(f"{srv.url}/live/{sid}/viser/control/").status_code == 403
     what = asyncio.run(_viser_attack(f"ws://127.0.0.1:{srv.port}/live/{sid}/viser/control?token={token}"))
     assert what.startswith("sent updates"), what
-    deadline = time.monotonic() + 5
-    while time.monotonic() < deadline and _state(srv, sid)["switches"]["controller.kp"] != 39.5:
-        time.sleep(0.1)
-    assert _state(srv, sid)["switches"]["controller.kp"] == 39.5
+    helpers.wait_until(lambda: _state(srv, sid)["switches"]["controller.kp"] == 39.5, "the panel's kp to reach the session")
 
 
 # ------------------------------------------------------------------------------ 2. repeated members
@@ -147,7 +143,7 @@ def test_the_control_token_opens_the_panel_through_the_proxy(lab_server):
 def _done_job(srv, **kw) -> str:
     lab = LabClient(srv.url)
     job = lab.submit(PEER, **kw)
-    assert lab.wait(job, timeout=120)["status"] == "done"
+    assert lab.wait(job)["status"] == "done"
     return job
 
 
