@@ -40,6 +40,19 @@ def stepping(doc, members, steps):
     return wall, sim.layout.size, sim.n_steps
 
 
+def law_lanes_vectorised() -> bool:
+    """Whether LLVM vectorised the quadrotor loop's law lanes (packed divisions in their IR):
+    they stayed scalar while they started at a lane known only at run time (numba's
+    negative-index wrap hid that the lanes' addresses are consecutive), and the grid then ran
+    at the scalar law's speed. Compiles them once more, in memory (about 20 s)."""
+    import re
+
+    from sim_core.loops import quadrotor_attitude
+
+    ir = quadrotor_attitude.law_lanes(cache=False).inspect_llvm()
+    return re.search(r"fdiv (\w+ )*<\d+ x double>", ir) is not None
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--grid-steps", type=int, default=2000)
@@ -59,6 +72,7 @@ def main() -> int:
     g_rate = B * steps / wall
     print(f"fig2 grid: {B} members x {n_states} states, {g_rate:,.0f} traj-steps/s, {g_rate * n_states:,.0f} state-steps/s; "
           f"whole 3 s ({total:,} steps): {total * B / g_rate / 60:.1f} min")
+    print(f"the constrained law's lanes vectorised: {law_lanes_vectorised()}")
     p_wall, p_states, _ = stepping(read_document(PEER), B, args.grid_steps)
     p_rate = B * args.grid_steps / p_wall
     print(f"peer scenario at {B} members x {p_states} states: {p_rate:,.0f} traj-steps/s, {p_rate * p_states:,.0f} state-steps/s")

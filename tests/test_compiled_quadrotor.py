@@ -88,6 +88,45 @@ def test_fig2_grid_corner_single_member_records_compiled(case):
     assert_same(fast, slow)
 
 
+def test_the_python_stepped_law_raises_no_floating_point_flag(case):
+    """The law's branch-free lanes compute every form of a power and keep one: none of the
+    discarded ones may raise a floating-point flag, which numpy reports as a warning on every
+    batched call. The Python-stepped corner of the grid (the filter error starts at exactly 0,
+    where χ3 = 0 meets ln 0 = -inf), with every flag an error."""
+    doc = case("fig2_grid", **{"integrator.duration": 0.002, "integrator.record_every": 20})
+    with np.errstate(all="raise"):
+        res = Simulation.from_document(doc, compiled=False).run()
+    assert res.members[0].status == "done"
+    assert moved(res, "euler_rate", by=1e-3)
+
+
+@pytest.mark.parametrize("gains", ["shared", "each_its_own"])
+def test_a_member_does_not_depend_on_the_members_stepped_with_it(case, gains):
+    """The loop steps members in blocks of MEMBER_BLOCK, the constrained law once for a whole
+    block's axes when its members share their gains (vectorised lanes) and a member at a time
+    when they do not: 19 grid members (two whole blocks and a part one), run together, give
+    each member's recording and metrics bit for bit as that member run alone; with k21
+    dispersed too, every block takes the member-at-a-time path."""
+    from sim_core.loops.quadrotor_attitude import MEMBER_BLOCK
+
+    doc = case("fig2_grid", **{"integrator.step": 1e-4, "integrator.duration": 0.2, "integrator.record_every": 50})
+    if gains == "each_its_own":
+        doc["dispersions"] = doc["dispersions"] + [
+            {"path": "controller.k21", "distribution": "uniform", "low": 8.0, "high": 12.0}]
+    B = 2 * MEMBER_BLOCK + 3
+    together = Simulation.from_document(doc, members=B, seed=5).run()
+    assert moved(together, by=0.05)
+    k21 = Simulation.from_document(doc, members=B, seed=5).controllers["main"].gains["k21"]
+    assert (len(set(k21)) == B) == (gains == "each_its_own")
+    for i in (0, MEMBER_BLOCK - 1, MEMBER_BLOCK, B - 1):
+        alone = Simulation.from_document(doc, members=1, member_offset=i, seed=5, disperse=True).run()
+        for k in alone.signals:
+            np.testing.assert_array_equal(alone.signals[k][0], together.signals[k][i], err_msg=f"{k}, member {i}")
+        for k in alone.metrics:
+            np.testing.assert_array_equal(np.asarray(alone.metrics[k])[0], np.asarray(together.metrics[k])[i],
+                                          err_msg=f"{k}, member {i}")
+
+
 @pytest.mark.parametrize("variant", ["modified", "printed_chi3", "pd_ours", "backstepping_ours"])
 def test_flight_step_sampled_law_variants(case, variant):
     """400 Hz zero-order hold, filtered-derivative observer, rotor mixer; three members."""
@@ -196,3 +235,4 @@ def test_uncovered_pieces_say_why(case):
     assert compiled_loop.not_covered(sim) == "a sensor model"
     sim = Simulation.from_document(doc, members=2)  # several members record compiled too
     assert compiled_loop.not_covered(sim) is None
+

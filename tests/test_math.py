@@ -205,6 +205,64 @@ def test_square_root_power_and_mirrored_pair_agree_with_sig():
     _assert_cache_sealed()
 
 
+def _ulps(got, want):
+    return np.abs(got - want) / np.spacing(np.abs(want))
+
+
+def test_lane_exp_and_log_are_within_one_ulp():
+    """The branch-free exponential and logarithm that the law's lanes use
+    (sim_core/math/lane_elementary.py) against 60-digit decimal arithmetic: within 1 ulp over
+    arguments across the whole range (subnormal results and arguments included), and the
+    C library's answers at 0, below 0, ±inf, nan and past overflow and underflow."""
+    import decimal
+
+    from sim_core.math.lane_elementary import lane_exp, lane_log
+
+    decimal.getcontext().prec = 60
+    rng = np.random.default_rng(11)
+    xs = np.concatenate([rng.uniform(-708, 709, 2000), rng.uniform(-5, 5, 2000), rng.uniform(-1e-8, 1e-8, 300),
+                         rng.uniform(-744, -709, 300)])
+    got = np.array([lane_exp(x) for x in xs])
+    want = np.array([float(decimal.Decimal(float(x)).exp()) for x in xs])
+    normal = want >= 2.2250738585072014e-308
+    assert _ulps(got[normal], want[normal]).max() <= 1.0
+    assert np.all(np.abs(got[~normal] - want[~normal]) <= 5e-324)  # subnormal: absolute ulp
+    ls = np.concatenate([10 ** rng.uniform(-307, 308, 2000), rng.uniform(0.5, 2.0, 2000), 10 ** rng.uniform(-323, -308, 300)])
+    got = np.array([lane_log(x) for x in ls])
+    want = np.array([float(decimal.Decimal(float(x)).ln()) for x in ls])
+    assert _ulps(got, want).max() <= 1.0
+    with np.errstate(all="ignore"):
+        for x in (0.0, -0.0, -1.0, np.inf, -np.inf, np.nan, 5e-324):
+            np.testing.assert_array_equal(lane_log(x), np.log(x), err_msg=str(x))
+        for x in (0.0, -1000.0, 1000.0, np.inf, -np.inf, np.nan, 709.78, -745.1, 5e-324):
+            np.testing.assert_array_equal(lane_exp(x), np.exp(x), err_msg=str(x))
+    _assert_cache_sealed()
+
+
+def test_sig_of_log_agrees_with_sig():
+    """The branch-free power of the law's lanes gives sig() to 1e-14 (relative), with sign(0)
+    = 0 and nan kept, whichever form it is told to take (by the exponential, as |x| sqrt|x|
+    for p = 1.5, or either as p says); the forms agree where they overlap."""
+    from sim_core.math import functions
+    from sim_core.math.lane_elementary import lane_log
+
+    f = functions
+    rng = np.random.default_rng(5)
+    xs = np.concatenate([rng.choice([-1, 1], 300) * 10 ** rng.uniform(-12, 3, 300), [0.0, -0.0]])
+    for x in xs:
+        ax = abs(x)
+        ln = lane_log(ax)
+        for p in (0.7, 1.5, 0.538, 2.0):
+            for how in (f.BY_EXP, f.BY_EITHER) + ((f.BY_ROOT,) if p == 1.5 else ()):
+                got = f.sig_of_log(x, ax, ln, p, how)
+                assert got == pytest.approx(float(sig(x, p)), rel=1e-14, abs=0.0), (x, p, how)
+                assert np.sign(got) == np.sign(x)
+        assert f.sig_of_log(x, ax, ln, 1.5, f.BY_ROOT) == f.sig_of_log(x, ax, ln, 1.5, f.BY_EITHER)
+        assert f.sig_of_log(x, ax, ln, 0.7, f.BY_EXP) == f.sig_of_log(x, ax, ln, 0.7, f.BY_EITHER)
+    assert np.isnan(f.sig_of_log(np.nan, np.nan, np.nan, 0.7, f.BY_EITHER))
+    _assert_cache_sealed()
+
+
 def test_dual_quaternion_pose_composition():
     # q̂_ac = q̂_ab ∘ q̂_bc: rotations compose; positions add in the right frames
     q1, q2 = rand_q(), rand_q()

@@ -18,6 +18,16 @@ paper gives none, and any other start overflows the χ3 term).
 The printed law (rate_cap = 0) cannot follow the paper's own 25/25/30° step: ν1 asks for
 180-470°/s against a 45°/s bound and the filter overflows within milliseconds. Runs with a cap
 are a modified scheme and are labelled so.
+
+The law is written once, over *lanes* (:func:`constrained_backstepping_lanes`; ours, for
+speed, no change to the equations): one lane is one axis of one member, with its own state,
+set point and bounds (the scalar gains are shared by the lanes of one call), and the loop
+over lanes has no branch and no library call (the powers are
+:func:`~sim_core.math.functions.sig_of_log` of a
+:func:`~sim_core.math.lane_elementary.lane_log`), so LLVM evaluates four lanes at once. The
+compiled quadrotor loop runs eight members' axes as one call; the batched function runs one
+member's three axes the same way, so both give the same numbers to the bit. Those numbers
+differ from the C library's ``exp`` and ``log`` by rounding only (both within 1 ulp).
 """
 
 from __future__ import annotations
@@ -29,10 +39,11 @@ from pydantic import Field
 
 from sim_core.controllers._base import Controller
 from sim_core.controllers._euler_torque import euler_torque
-from sim_core.controllers.fast_finite_time_filter import RULES, filter_rate_scalar
+from sim_core.controllers.fast_finite_time_filter import RULES, filter_rate_of_log
 from sim_core.math.compiled import gufunc, kernel
 from sim_core.math.constraint_transform import constraint_scalar
-from sim_core.math.functions import clip_scalar, sig_pair
+from sim_core.math.functions import BY_EITHER, BY_EXP, BY_ROOT, clip_scalar, sig_of_log
+from sim_core.math.lane_elementary import lane_log
 from sim_core.plants.quadrotor_attitude import measured_euler_rate, per_member
 from sim_core.registry import ComponentParams, register
 from sim_core.types import PosFloat, Vector3
@@ -42,38 +53,76 @@ from sim_core.types import PosFloat, Vector3
 TERMS = ("e1", "nu1", "mu1", "eps2", "mu2", "sigma2", "target", "e_f", "nu_hat_dot", "e2", "accel")
 #: its gains in kernel order (c1, c2 in rad and rad/s, 3 values each, then the scalars)
 KERNEL_GAINS = ("c1", "c2", "chi1", "chi2", "k11", "k12", "k21", "k22", "tau", "rate_cap")
+#: the rows of a lanes array (:func:`constrained_backstepping_lanes`), one column per lane:
+#: what differs between the axes; the scalar gains are shared by the lanes of one call
+LANE_ROWS = ("x1", "x2", "x_d", "nu_hat", "c1", "c2")
+X1, X2, XD, NU, C1, C2 = range(len(LANE_ROWS))
+N_LANE_ROWS = len(LANE_ROWS)
+#: lanes a compiled loop evaluates per pass of the vectorised loop (LLVM's four AVX2 lanes,
+#: twice): a call over a multiple of it leaves no lane to the slower scalar remainder
+LANE_GROUP = 8
 
 
 @kernel
-def constrained_backstepping_into(x1, x2, x_d, nu_hat, c1, c2, chi1, chi2, k11, k12, k21, k22, tau, rate_cap, rule,
-                                  T):
-    """One member's terms of eqs. (16)-(25) into the rows of ``T`` (11×3, :data:`TERMS`):
-    ``x1`` = Θ, ``x2`` = Θ̇, ``x_d`` the set point, ``nu_hat`` the filter state; the last
-    row is the Euler acceleration ``a = A/μ2`` of eq. (25)."""
+def set_lanes(x1, x2, x_d, nu_hat, g, L, at):
+    """One member's three axes into lanes ``at`` … ``at + 2`` of ``L``: Θ, Θ̇, the set point,
+    the filter state and the bounds c1, c2 of its :data:`KERNEL_GAINS` row ``g``."""
     for i in range(3):
-        eps1, mu1, _ = constraint_scalar(x1[i], c1[i])
-        e1 = eps1 - constraint_scalar(x_d[i], c1[i])[0]
-        s1, s2 = sig_pair(e1, chi1, chi2)
-        nu1 = -(k11 * s1 + k12 * s2) / mu1
-        cap = rate_cap * c2[i]
-        if cap > 0:
-            nu1 = clip_scalar(nu1, cap)
-        eps2, mu2, sigma2 = constraint_scalar(x2[i], c2[i])
+        j = at + i
+        L[X1, j], L[X2, j], L[XD, j], L[NU, j], L[C1, j], L[C2, j] = x1[i], x2[i], x_d[i], nu_hat[i], g[i], g[3 + i]
+
+
+@kernel
+def _lanes(j0, j1, L, chi1, chi2, k11, k12, k21, k22, tau, rate_cap, rule, T, how2):
+    for j in range(j0, j1):
+        c1, c2, nu_hat = L[C1, j], L[C2, j], L[NU, j]
+        eps1, mu1, _ = constraint_scalar(L[X1, j], c1)
+        e1 = eps1 - constraint_scalar(L[XD, j], c1)[0]
+        a = abs(e1)
+        ln = lane_log(a)
+        nu1 = -(k11 * sig_of_log(e1, a, ln, chi1, BY_EXP) + k12 * sig_of_log(e1, a, ln, chi2, how2)) / mu1
+        cap = rate_cap * c2
+        nu1 = clip_scalar(nu1, cap) if cap > 0 else nu1
+        eps2, mu2, sigma2 = constraint_scalar(L[X2, j], c2)
         target = nu1 / sigma2
-        e_f = nu_hat[i] - target
-        nu_hat_dot = filter_rate_scalar(e_f, chi1, chi2, tau, rule)
-        e2 = eps2 - nu_hat[i]
-        s1, s2 = sig_pair(e2, chi1, chi2)
-        A = nu_hat_dot - mu1 * sigma2 * e1 - k21 * s1 - k22 * s2
-        T[0, i], T[1, i], T[2, i], T[3, i], T[4, i], T[5, i] = e1, nu1, mu1, eps2, mu2, sigma2
-        T[6, i], T[7, i], T[8, i], T[9, i], T[10, i] = target, e_f, nu_hat_dot, e2, A / mu2
+        e_f = nu_hat - target
+        a = abs(e_f)
+        nu_hat_dot = filter_rate_of_log(e_f, a, lane_log(a), chi1, chi2, tau, rule, how2)
+        e2 = eps2 - nu_hat
+        a = abs(e2)
+        ln = lane_log(a)
+        A = (nu_hat_dot - mu1 * sigma2 * e1 - k21 * sig_of_log(e2, a, ln, chi1, BY_EXP)
+             - k22 * sig_of_log(e2, a, ln, chi2, how2))
+        T[0, j], T[1, j], T[2, j], T[3, j], T[4, j], T[5, j] = e1, nu1, mu1, eps2, mu2, sigma2
+        T[6, j], T[7, j], T[8, j], T[9, j], T[10, j] = target, e_f, nu_hat_dot, e2, A / mu2
 
 
-@gufunc("(n),(n),(n),(n),(n),(n),(),(),(),(),(),(),(),(),(),(m)->(m,n)")
-def _constrained_backstepping(x1, x2, x_d, nu_hat, c1, c2, chi1, chi2, k11, k12, k21, k22, tau, rate_cap, rule, rows,
-                              T):
-    constrained_backstepping_into(x1, x2, x_d, nu_hat, c1, c2, chi1, chi2, k11, k12, k21, k22, tau, rate_cap,
-                                  int(rule), T)
+@kernel
+def constrained_backstepping_lanes(j0, j1, L, g, rule, T):
+    """The terms of eqs. (16)-(25) for lanes ``j0 … j1-1`` of ``L`` (:data:`LANE_ROWS` by
+    lane: per lane ``x1`` = Θ_i, ``x2`` = Θ̇_i, the set point, the filter state ν̂1 and the
+    bounds) into the same columns of the rows of ``T`` (:data:`TERMS`), with the scalar
+    gains of the :data:`KERNEL_GAINS` row ``g``; the last row is the Euler acceleration
+    ``a = A/μ2`` of eq. (25). χ1 < 1 is taken by its exponential; with χ2 = 1.5 (Table 2)
+    the lanes run without the χ2 exponentials (:func:`sig_of_log`), which changes no value."""
+    if g[7] == 1.5:
+        _lanes(j0, j1, L, g[6], g[7], g[8], g[9], g[10], g[11], g[12], g[13], rule, T, BY_ROOT)
+    else:
+        _lanes(j0, j1, L, g[6], g[7], g[8], g[9], g[10], g[11], g[12], g[13], rule, T, BY_EITHER)
+
+
+@kernel
+def constrained_backstepping_into(x1, x2, x_d, nu_hat, g, rule, T, L):
+    """One member's terms into the rows of ``T`` (11×3, :data:`TERMS`) through lanes 0-2 of
+    ``L`` (scratch, 6×3 or wider): ``x1`` = Θ, ``x2`` = Θ̇, ``x_d`` the set point,
+    ``nu_hat`` the filter state, ``g`` the member's :data:`KERNEL_GAINS` row."""
+    set_lanes(x1, x2, x_d, nu_hat, g, L, 0)
+    constrained_backstepping_lanes(0, 3, L, g, rule, T)
+
+
+@gufunc("(n),(n),(n),(n),(k),(),(m)->(m,n)")
+def _constrained_backstepping(x1, x2, x_d, nu_hat, g, rule, rows, T):
+    constrained_backstepping_into(x1, x2, x_d, nu_hat, g, int(rule), T, np.empty((N_LANE_ROWS, 3)))
 
 
 _ROWS = np.zeros(len(TERMS))  # gives the gufunc its number of rows
@@ -113,11 +162,9 @@ class ConstrainedBackstepping(Controller):
     def _terms(self, meas, ref, nu_hat=None):
         x1 = meas["euler"]
         x2 = measured_euler_rate(meas)[1]
-        g = self.kernel_gains()
-        c1, c2 = per_member(g[:, 0:3], x1), per_member(g[:, 3:6], x1)
-        scalars = [per_member(g[:, j], x1[..., 0]) for j in range(6, 14)]
+        g = per_member(self.kernel_gains(), x1)
         T = _constrained_backstepping(x1, x2, per_member(ref["euler"], x1), np.zeros_like(x1) if nu_hat is None else nu_hat,
-                                      c1, c2, *scalars, float(RULES[self.chi3_rule]), _ROWS)
+                                      g, float(RULES[self.chi3_rule]), _ROWS)
         out = {k: T[..., i, :] for i, k in enumerate(TERMS)}
         if nu_hat is None:  # only ν1/σ2 (the filter's start) is wanted
             for k in ("e_f", "nu_hat_dot", "e2", "accel"):

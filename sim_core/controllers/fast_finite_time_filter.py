@@ -25,7 +25,8 @@ from typing import Literal
 import numpy as np
 
 from sim_core.math.compiled import elementwise, kernel
-from sim_core.math.functions import sig_pair, sig_triple
+from sim_core.math.functions import BY_EITHER, BY_EXP, sig_of_log
+from sim_core.math.lane_elementary import lane_log
 
 Chi3Rule = Literal["printed", "floor_chi1", "none"]
 #: the χ3 rules by the code the kernels take
@@ -46,13 +47,22 @@ def chi3_scalar(e_f, chi1, chi2, rule):
 
 
 @kernel
+def filter_rate_of_log(e_f, a, ln, chi1, chi2, tau, rule, how2):
+    """ν̂̇1 of eq. (23) for one error from ``a = |e_f|`` and ``ln = ln|e_f|``, without a
+    branch (:func:`~sim_core.math.functions.sig_of_log`, χ1 < 1 by its exponential, χ2 as
+    ``how2`` says, χ3 either way: it is χ2 for 1 <= |e_f| <= χ2), so that the law's lanes
+    vectorise. The rule ``none`` adds a zero for the χ3 term."""
+    s1 = sig_of_log(e_f, a, ln, chi1, BY_EXP)
+    s2 = sig_of_log(e_f, a, ln, chi2, how2)
+    s3 = sig_of_log(e_f, a, ln, chi3_scalar(e_f, chi1, chi2, rule), BY_EITHER)
+    return -(s1 + s2 + (0.0 if rule == 2 else s3)) / tau
+
+
+@kernel
 def filter_rate_scalar(e_f, chi1, chi2, tau, rule):
     """ν̂̇1 of eq. (23) for one error."""
-    if rule == 2:
-        s1, s2 = sig_pair(e_f, chi1, chi2)
-        return -(s1 + s2) / tau
-    s1, s2, s3 = sig_triple(e_f, chi1, chi2, chi3_scalar(e_f, chi1, chi2, rule))
-    return -(s1 + s2 + s3) / tau
+    a = abs(e_f)
+    return filter_rate_of_log(e_f, a, lane_log(a), chi1, chi2, tau, rule, BY_EITHER)
 
 
 _chi3 = elementwise(4)(chi3_scalar)

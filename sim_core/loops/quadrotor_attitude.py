@@ -11,7 +11,14 @@ loop does, with the same kernels the components' batched functions call::
     ẋ     = [plant(τ, d), observer(meas, τ), the active law's filter state ν̂1]
     x⁺    = RK4(x, h), divergence check (the member freezes, as in Python)
 
-and writes the state and the stage-1 command at every recording step; :func:`advance`
+Members step in blocks of :data:`MEMBER_BLOCK`, in lockstep: at each stage every member's
+state and measurement, then the constrained law once for the whole block's axes (24 lanes,
+which LLVM evaluates four at a time;
+:func:`~sim_core.controllers.constrained_backstepping.constrained_backstepping_lanes`; a
+member at a time when the block's members differ in the law's scalar gains), then every
+member's derivative. The law's lanes are a C function of their own (:func:`law_lanes`),
+which the segment kernel calls through its address: compiled once, not at each call site. A member's numbers do not depend on the members stepped with it. The
+loop writes the state and the stage-1 command at every recording step; :func:`advance`
 rebuilds the stage-1 signals of those steps from them with the components' own batched
 functions (:func:`recorded_aux`). It samples the metrics itself (:func:`metric_row`: Θ, Θ̇,
 ω, Θ - Θ_r, the body torque, the command, the constrained law's filter error and virtual
@@ -32,10 +39,19 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 import numpy as np
-from numba import njit
+from numba import carray, cfunc, njit
+from numba import types as nbt
 
 from sim_core.controllers._euler_torque import EXACT, INVERT, PLAIN, WITH_ESTIMATE, euler_torque_into
-from sim_core.controllers.constrained_backstepping import constrained_backstepping_into
+from sim_core.controllers.constrained_backstepping import (
+    C1,
+    C2,
+    LANE_GROUP,
+    N_LANE_ROWS,
+    TERMS,
+    constrained_backstepping_lanes,
+    set_lanes,
+)
 from sim_core.controllers.fast_finite_time_filter import RULES
 from sim_core.controllers.quadrotor_backstepping import quadrotor_backstepping_into
 from sim_core.controllers.quadrotor_pd import quadrotor_pd_into
@@ -51,8 +67,8 @@ from sim_core.plants.quadrotor_attitude import (
     quadrotor_derivative_into,
 )
 from sim_core.loops import Segment
-from sim_core.loops.divergence import first_out_of_range
 from sim_core.loops.loop_metrics import excursion_inputs, in_loop, sample_row, stream_inputs
+from sim_core.loops.divergence import first_out_of_range
 from sim_core.loops.member_split import run_split
 from sim_core.streaming_metrics import N_ACC, N_EXC, N_PAR, MetricStream
 
@@ -232,10 +248,17 @@ def _segment(x, gains, ref, Jd, d, obs_par, frozen, u_held, rec_x, rec_u, div_st
     opts = np.array([n, k0, ctrl_every, law, rule, nu_at, n_ch, obs_kind, obs_on, rec_every, m_every], dtype=np.int64)
     width = max(x.shape[1], n_ch, D.shape[0], 1)
     n_in = D.shape[0] if D.shape[0] > 0 else n_ch
-    quadrotor_attitude_segment(x, opts, f(gains), f(ref), f(Jd), f(M), f(A), f(lim), f(D), f(d), i64(obs_at),
+    nb = MEMBER_BLOCK
+    lanes = np.zeros((N_LANE_ROWS, 3 * nb))
+    lanes[C1], lanes[C2] = 1.0, 1.0  # lanes no member fills compute on harmless values
+    from numba.core.caching import NullCache
+
+    lanes_f = law_lanes(not isinstance(getattr(quadrotor_attitude_segment, "_cache", None), NullCache))
+    quadrotor_attitude_segment(lanes_f, x, opts, f(gains), f(ref), f(Jd), f(M), f(A), f(lim), f(D), f(d), i64(obs_at),
                                f(obs_par), float(h), float(limit), frozen, u_held, rec_x, rec_u, div_step, div_col,
-                               np.zeros((2, 3, 3)), np.zeros((N_VEC3, 4)), np.zeros((N_ROWS, width)),
-                               np.zeros(ROW_HEAD + n_ch + n_in), i64(kinds), f(pars), acc, i64(m_off), i64(m_len),
+                               np.zeros((nb, 2, 3, 3)), np.zeros((nb, N_VEC3, 4)), np.zeros((nb, N_ROWS, width)),
+                               np.zeros(ROW_HEAD + n_ch + n_in), lanes,
+                               np.zeros((len(TERMS), 3 * nb)), i64(kinds), f(pars), acc, i64(m_off), i64(m_len),
                                i64(m_mode), i64(m_comp), e_acc, i64(e_off), i64(e_len), i64(e_base))
 
 
@@ -251,9 +274,12 @@ def warm() -> None:
              (1, none, np.zeros((0, N_PAR)), none, none, none, none, none, none, none))
 
 
-#: rows of the 4-vector scratch: the law's terms (11, :data:`TERMS`), then Θ̇, g(ω), the
-#: estimate, two for the torque mapping, the body torque, the stage command (3 values
-#: each) and the sines and cosines of Θ (4)
+#: members stepped together: the constrained law's lanes are their axes (three each), so a
+#: block of eight fills three passes of the vectorised loop (LANE_GROUP lanes each)
+MEMBER_BLOCK = 8
+#: rows of a member's 4-vector scratch: 11 unused (the law's terms are in the block's lanes
+#: array), then Θ̇, g(ω), the estimate, two for the torque mapping, the body torque, the stage
+#: command (3 values each) and the sines and cosines of Θ (4)
 N_VEC3 = 19
 #: rows of the state-sized scratch: the 4 stage derivatives, the stage state, the new
 #: state, the channels and the plant input
@@ -269,20 +295,58 @@ segment_kernel = njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
 
 
 @kernel
-def _command(law, rule, mode, theta, w, trig, x2, nu, g, ref, Jd, d, est, T, out, M3, rhs, wdot):
+def _command(law, mode, theta, w, trig, x2, g, ref, Jd, d, est, T, out, M3, rhs, wdot):
     """One member's command into ``out`` (``est``: the observer's d̂ or d̃, read as
-    ``mode`` says; ``T`` receives the constrained law's terms, its last row the Euler
+    ``mode`` says; ``T``: the member's columns of the law's terms, which the constrained law's
+    lanes filled, and whose last row receives the backstepping baseline's Euler
     acceleration)."""
     if law == PD:
         quadrotor_pd_into(theta, w, ref, Jd, g[0], g[1], out)
         return
     accel = T[10]
-    if law == CONSTRAINED:
-        constrained_backstepping_into(theta, x2, ref, nu, g[0:3], g[3:6], g[6], g[7], g[8], g[9], g[10], g[11], g[12],
-                                      g[13], rule, T)
-    else:
+    if law == BACKSTEPPING:
         quadrotor_backstepping_into(theta, x2, ref, g[0], g[1], accel)
     euler_torque_into(mode, w, Jd, accel, trig, x2, est, est, d, out, M3, rhs, wdot)
+
+
+def _law_lanes_c(n, Lp, w, gp, n_gains, rule, Tp):  # pragma: no cover (compiled)
+    # lanes from 0: with a first lane known only at run time, numba's negative-index wrap
+    # made the lanes' addresses look non-consecutive to LLVM, which left the loop scalar
+    constrained_backstepping_lanes(0, n, carray(Lp, (N_LANE_ROWS, w)), carray(gp, n_gains), rule,
+                                   carray(Tp, (len(TERMS), w)))
+
+
+#: the C signature of the law's lanes: ``n`` lanes from the address of the first in a lanes
+#: array of row length ``w``, the scalar gains (address, count), the χ3 rule, and the address
+#: of the same first lane in the terms' array (row length ``w`` too)
+LAW_LANES_SIG = nbt.void(nbt.int64, nbt.CPointer(nbt.float64), nbt.int64, nbt.CPointer(nbt.float64), nbt.int64,
+                         nbt.int64, nbt.CPointer(nbt.float64))
+_law_lanes: dict[bool, object] = {}
+
+
+def law_lanes(cache: bool = True):
+    """The constrained law's lanes as a C function of their own, which the segment kernel calls
+    through its address: LLVM compiles (and vectorises) them once, instead of once at each of
+    the loop's call sites, which took the loop's build from 34-54 s to 335 s. Compiled the
+    first time it is asked for (under the loop's build lock, :func:`warm`), in memory only
+    when ``cache`` is false."""
+    if cache not in _law_lanes:
+        _law_lanes[cache] = cfunc(LAW_LANES_SIG, cache=cache, error_model="numpy", nogil=True)(_law_lanes_c)
+    return _law_lanes[cache]
+
+
+@kernel
+def _block_law(lanes, L, TL, gains, b0, nb, same_gains, rule):
+    """The constrained law for the ``nb`` members from ``b0`` whose axes are in ``L``, by the
+    C function ``lanes`` (:func:`law_lanes`): one call over all their lanes (rounded up to a
+    whole :data:`LANE_GROUP`) when they share their scalar gains, else one call a member."""
+    w = L.shape[1]
+    if same_gains:
+        n = min(w, (3 * nb + LANE_GROUP - 1) // LANE_GROUP * LANE_GROUP)
+        lanes(n, L.ctypes, w, gains[b0].ctypes, gains.shape[1], rule, TL.ctypes)
+    else:
+        for m in range(nb):
+            lanes(3, L[:, 3 * m:].ctypes, w, gains[b0 + m].ctypes, gains.shape[1], rule, TL[:, 3 * m:].ctypes)
 
 
 @kernel
@@ -304,22 +368,26 @@ def _measure(xs, Jd, obs_kind, obs_at, par, trig, W, x2, gyro, est):
 
 
 @kernel
-def _derivative(xs, u, law, rule, nu_at, mode, sampled, g, ref, Jd, d, M, A, lim, D, n_ch, obs_kind, obs_at, par,
+def _measure_into_lanes(xs, law, nu_at, g, ref, Jd, obs_kind, obs_at, par, mats, vecs, L, at):
+    """:func:`_measure` of one member at ``xs`` into its scratch, and, under the constrained
+    law, its three axes into lanes ``at`` … ``at + 2`` of ``L``."""
+    _measure(xs, Jd, obs_kind, obs_at, par, vecs[18], mats[0], vecs[11], vecs[12], vecs[13])
+    if law == CONSTRAINED:
+        set_lanes(xs[0:3], vecs[11], ref, xs[nu_at:nu_at + 3], g, L, at)
+
+
+@kernel
+def _derivative(xs, u, law, nu_at, mode, sampled, g, ref, Jd, d, M, A, lim, D, n_ch, obs_kind, obs_at, par, T,
                 mats, vecs, rows, dx):
-    """ẋ of one member at state ``xs`` into ``dx``; the command (computed here unless
-    ``sampled``, else ``u`` as given) into ``u``. Mirrors :meth:`Simulation._deriv`."""
+    """ẋ of one member at state ``xs`` into ``dx``, after :func:`_measure_into_lanes` and the
+    law's lanes (``T``: the member's columns of their terms); the command (computed here
+    unless ``sampled``, else ``u`` as given) into ``u``. Mirrors :meth:`Simulation._deriv`."""
     W, M3 = mats[0], mats[1]
-    T = vecs[0:11]
     x2, gyro, est, rhs, wdot, tau = vecs[11], vecs[12], vecs[13], vecs[14], vecs[15], vecs[16]
     trig = vecs[18]
     ch, up = rows[6], rows[7]
-    nu = xs[nu_at:nu_at + 3] if nu_at >= 0 else xs[0:3]
-    _measure(xs, Jd, obs_kind, obs_at, par, trig, W, x2, gyro, est)
     if not sampled:
-        _command(law, rule, mode, xs[0:3], xs[3:6], trig, x2, nu, g, ref, Jd, d, est, T, u, M3, rhs, wdot)
-    elif law == CONSTRAINED:  # the filter state still evolves between samples
-        constrained_backstepping_into(xs[0:3], x2, ref, nu, g[0:3], g[3:6], g[6], g[7], g[8], g[9], g[10], g[11],
-                                      g[12], g[13], rule, T)
+        _command(law, mode, xs[0:3], xs[3:6], trig, x2, g, ref, Jd, d, est, T, u, M3, rhs, wdot)
     # the actuator chain: channels sat(A u), plant input D c, body torque M u_p
     for i in range(n_ch):
         if A.shape[0] > 0:
@@ -392,18 +460,20 @@ def _signal_row(xs, x2, ref, tau, u, T, ch, up, n_ch, n_in, row):
 
 
 @segment_kernel
-def quadrotor_attitude_segment(x, opts, gains, ref, Jd, M, A, lim, D, d, obs_at, obs_par, h, limit, frozen, u_held,
-                               rec_x, rec_u, div_step, div_col, mats, vecs, rows, row, kinds, pars, acc, m_off, m_len,
-                               m_mode, m_comp, e_acc, e_off, e_len, e_base):
+def quadrotor_attitude_segment(lanes, x, opts, gains, ref, Jd, M, A, lim, D, d, obs_at, obs_par, h, limit, frozen, u_held,
+                               rec_x, rec_u, div_step, div_col, mats, vecs, rows, row, L, TL, kinds, pars, acc, m_off,
+                               m_len, m_mode, m_comp, e_acc, e_off, e_len, e_base):
     """``opts[0]`` RK4 steps from step ``opts[1]`` for every member of ``x`` (B, n_x), in
-    place (``opts``: the integers of :func:`_segment`; ``mats``, ``vecs``, ``rows``, ``row``:
-    scratch). Every ``opts[10]``-th step (0: never) the metrics take their stage-1 sample of
-    the signal row (:func:`~sim_core.loops.loop_metrics.sample_row`) into ``acc`` and, for
-    overshoot and crossing, ``e_acc``."""
+    place (``opts``: the integers of :func:`_segment`; ``mats``, ``vecs``, ``rows``: scratch
+    per member of a block, ``row``: the signal row, ``L`` and ``TL``: the block's law lanes
+    and their terms). Every ``opts[10]``-th step (0: never) the metrics take their stage-1
+    sample of the signal row (:func:`~sim_core.loops.loop_metrics.sample_row`) into ``acc``
+    and, for overshoot and crossing, ``e_acc``."""
     n, k0, ctrl_every, law, rule, nu_at, n_ch, obs_kind, obs_on, rec_every, m_every = (
         opts[0], opts[1], opts[2], opts[3], opts[4], opts[5], opts[6], opts[7], opts[8], opts[9], opts[10])
     B = x.shape[0]
     NX = x.shape[1]
+    NB = mats.shape[0]
     sampled = ctrl_every > 0
     if obs_on and obs_kind == FILTERED_OBSERVER:
         mode = WITH_ESTIMATE
@@ -413,72 +483,89 @@ def quadrotor_attitude_segment(x, opts, gains, ref, Jd, M, A, lim, D, d, obs_at,
         mode = INVERT
     else:
         mode = PLAIN
-    W, M3 = mats[0], mats[1]
-    T = vecs[0:11]
-    x2, gyro, est, rhs, wdot, u = vecs[11], vecs[12], vecs[13], vecs[14], vecs[15], vecs[17]
-    trig = vecs[18]
-    ks = rows[0:4]
-    k1, k2, k3, k4 = rows[0], rows[1], rows[2], rows[3]
-    xs, xn = rows[4], rows[5]
-    ch, up, tau = rows[6], rows[7], vecs[16]
     n_in = D.shape[0] if D.shape[0] > 0 else n_ch
     half = 0.5 * h
     sixth = h / 6.0
-    for b in range(B):
-        xb = x[b]
-        g = gains[b]
-        rb = ref[b]
-        Jb = Jd[b]
-        db = d[b]
-        par = obs_par[b]
-        ub = u_held[b]
-        u_stage = ub if sampled else u
+    for b0 in range(0, B, NB):
+        nb = min(NB, B - b0)
+        same_gains = True  # the block's members share the law's scalar gains
+        for m in range(1, nb):
+            for i in range(6, gains.shape[1]):
+                same_gains = same_gains and gains[b0 + m, i] == gains[b0, i]
         r = 0
         for j in range(n):
             k = k0 + j
             rec = rec_every > 0 and k % rec_every == 0
             met = m_every > 0 and k % m_every == 0
             if sampled and k % ctrl_every == 0:  # a new sample of the held command
-                nu = xb[nu_at:nu_at + 3] if nu_at >= 0 else xb[0:3]
-                _measure(xb, Jb, obs_kind, obs_at, par, trig, W, x2, gyro, est)
-                _command(law, rule, mode, xb[0:3], xb[3:6], trig, x2, nu, g, rb, Jb, db, est, T, u_stage, M3, rhs, wdot)
-            # RK4 (same stage order and sums as sim_core.integrators.rk4); one call site for
-            # the derivative keeps the compiled function small. A frozen member takes only
-            # stage 1, for the signals its metric and recording steps repeat.
+                for m in range(nb):
+                    b = b0 + m
+                    _measure_into_lanes(x[b], law, nu_at, gains[b], ref[b], Jd[b], obs_kind, obs_at, obs_par[b],
+                                        mats[m], vecs[m], L, 3 * m)
+                if law == CONSTRAINED:
+                    _block_law(lanes, L, TL, gains, b0, nb, same_gains, rule)
+                for m in range(nb):
+                    b = b0 + m
+                    V = vecs[m]
+                    _command(law, mode, x[b, 0:3], x[b, 3:6], V[18], V[11], gains[b], ref[b], Jd[b], d[b], V[13],
+                             TL[:, 3 * m:3 * m + 3], u_held[b], mats[m, 1], V[14], V[15])
+            # RK4 (same stage order and sums as sim_core.integrators.rk4), the block's members
+            # in lockstep: each one's state and measurement, the law's lanes for all of them,
+            # then each one's derivative. A frozen member takes only stage 1, for the signals
+            # its metric and recording steps repeat.
             for s in range(4):
-                if s == 0:
-                    if frozen[b] and not (rec or met):
-                        break
-                    for i in range(NX):
-                        xs[i] = xb[i]
-                else:
-                    c = h if s == 3 else half
-                    for i in range(NX):
-                        xs[i] = xb[i] + c * ks[s - 1, i]
-                _derivative(xs, u_stage, law, rule, nu_at, mode, sampled, g, rb, Jb, db, M, A, lim, D, n_ch, obs_kind,
-                            obs_at, par, mats, vecs, rows, ks[s])
-                if s == 0:
-                    if met:
-                        _signal_row(xs, x2, rb, tau, u_stage, T, ch, up, n_ch, n_in, row)
-                        sample_row(row, k * h, kinds, pars, acc[b], m_off, m_len, m_mode, m_comp, e_acc[b], e_off,
-                                   e_len, e_base)
-                    if rec:
+                c = h if s == 3 else half
+                for m in range(nb):
+                    b = b0 + m
+                    if frozen[b] and (s > 0 or not (rec or met)):
+                        continue
+                    xb = x[b]
+                    xs = rows[m, 4]
+                    if s == 0:
                         for i in range(NX):
-                            rec_x[b, r, i] = xb[i]
-                        for i in range(3):
-                            rec_u[b, r, i] = u_stage[i]
-                        r += 1
-                    if frozen[b]:
-                        break
-            if frozen[b]:
-                continue
-            for i in range(NX):
-                xn[i] = xb[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
-            bad = first_out_of_range(xn, NX, limit)
-            if bad >= 0:
-                frozen[b] = True
-                div_step[b] = k
-                div_col[b] = bad
-                continue
-            for i in range(NX):
-                xb[i] = xn[i]
+                            xs[i] = xb[i]
+                    else:
+                        for i in range(NX):
+                            xs[i] = xb[i] + c * rows[m, s - 1, i]
+                    _measure_into_lanes(xs, law, nu_at, gains[b], ref[b], Jd[b], obs_kind, obs_at, obs_par[b],
+                                        mats[m], vecs[m], L, 3 * m)
+                if law == CONSTRAINED:
+                    _block_law(lanes, L, TL, gains, b0, nb, same_gains, rule)
+                for m in range(nb):
+                    b = b0 + m
+                    if frozen[b] and (s > 0 or not (rec or met)):
+                        continue
+                    V = vecs[m]
+                    T = TL[:, 3 * m:3 * m + 3]
+                    xs = rows[m, 4]
+                    u_stage = u_held[b] if sampled else V[17]
+                    _derivative(xs, u_stage, law, nu_at, mode, sampled, gains[b], ref[b], Jd[b], d[b], M, A, lim, D,
+                                n_ch, obs_kind, obs_at, obs_par[b], T, mats[m], V, rows[m], rows[m, s])
+                    if s == 0:
+                        if met:
+                            _signal_row(xs, V[11], ref[b], V[16], u_stage, T, rows[m, 6], rows[m, 7], n_ch, n_in, row)
+                            sample_row(row, k * h, kinds, pars, acc[b], m_off, m_len, m_mode, m_comp, e_acc[b], e_off,
+                                       e_len, e_base)
+                        if rec:
+                            for i in range(NX):
+                                rec_x[b, r, i] = x[b, i]
+                            for i in range(3):
+                                rec_u[b, r, i] = u_stage[i]
+            if rec:
+                r += 1
+            for m in range(nb):
+                b = b0 + m
+                if frozen[b]:
+                    continue
+                xb = x[b]
+                k1, k2, k3, k4, xn = rows[m, 0], rows[m, 1], rows[m, 2], rows[m, 3], rows[m, 5]
+                for i in range(NX):
+                    xn[i] = xb[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
+                bad = first_out_of_range(xn, NX, limit)
+                if bad >= 0:
+                    frozen[b] = True
+                    div_step[b] = k
+                    div_col[b] = bad
+                    continue
+                for i in range(NX):
+                    xb[i] = xn[i]

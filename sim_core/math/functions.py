@@ -2,7 +2,9 @@
 
 - ``sig(x, a) = |x|^a sign(x)`` (seed-000 §1, seed-001 §0, seed-002 Lemma 1), with sign(0) = 0;
   ``sig_pair`` / ``sig_triple``: one number to two or three exponents with one logarithm;
-  ``sig_mirror``: one number to the exponents ``a`` and ``2 - a`` with one power.
+  ``sig_mirror``: one number to the exponents ``a`` and ``2 - a`` with one power;
+  ``sig_of_log``: the same power without a branch or a library call, from a logarithm of
+  :mod:`~sim_core.math.lane_elementary`, for laws a compiled loop evaluates in SIMD lanes.
 - ``saturate(x, limit)``: per-axis clip to ``[-limit, limit]`` (actuator saturation).
 - ``sat_linear(x, limit, slope)``: the clip of a linear function, ``clip(slope x, ±limit)``
   (seed-003's ``Sat``).
@@ -14,6 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from sim_core.math.compiled import elementwise, gufunc, kernel
+from sim_core.math.lane_elementary import lane_exp
 
 
 def broadcast_shape(a: tuple[int, ...], b: tuple[int, ...]) -> tuple[int, ...]:
@@ -81,6 +84,32 @@ def sig_triple(x, a, b, c):
         return -abs_pow(ax, ln, a), -abs_pow(ax, ln, b), -abs_pow(ax, ln, c)
     z = x * 0.0
     return z, z, z
+
+
+#: how :func:`sig_of_log` takes its power: by the exponential (p is never 1.5), as |x| sqrt|x|
+#: (p is 1.5 in every lane), or either, as each lane's p says
+BY_EXP, BY_ROOT, BY_EITHER = 0, 1, 2
+
+
+@kernel
+def sig_of_log(x, ax, ln, p, how):
+    """``sig^p(x)`` from ``ax = |x|`` and ``ln = ln|x|`` (:func:`~sim_core.math.lane_elementary.lane_log`),
+    with no branch and no library call, so that a loop over lanes vectorises:
+    ``sign(x) exp(p ln|x|)`` (:func:`~sim_core.math.lane_elementary.lane_exp`), or ``|x| sqrt|x|``
+    for p = 1.5 (as :func:`abs_pow`). ``how`` (a constant of the caller's: :data:`BY_EXP`,
+    :data:`BY_ROOT`, :data:`BY_EITHER`) leaves out the form a caller knows it does not need;
+    a lane's value depends only on its own p. sign(0) = 0, nan stays nan."""
+    lp = p * (ln if ax > 0.0 else 0.0)  # at 0, p = 0 (χ3) times ln 0 = -inf would raise "invalid"
+    if how == BY_EXP:
+        r = lane_exp(lp)
+    elif how == BY_ROOT:
+        r = ax * np.sqrt(ax)
+    else:
+        e = lane_exp(lp)
+        q = ax * np.sqrt(ax)
+        r = q if p == 1.5 else e
+    s = np.copysign(r, x)
+    return s if ax > 0.0 else x * 0.0
 
 
 @kernel
