@@ -15,7 +15,7 @@ from typing import Literal, Sequence
 import numpy as np
 from pydantic import Field
 
-from sim_core.math.compiled import elementwise, kernel
+from sim_core.math.compiled import gufunc, kernel
 from sim_core.registry import ComponentParams
 from sim_core.stacking import stack
 from sim_core.types import NonNegFloat, PosFloat
@@ -29,7 +29,9 @@ def friction_scalar(w: float, bd: float, bk: float, bs: float, ws: float) -> flo
     return bd * w + (bk + bs / (1.0 + r * r)) * s
 
 
-_friction = elementwise(5)(friction_scalar)
+@gufunc("(),(),(),(),()->()")
+def _friction(w, bd, bk, bs, ws, out):
+    out[0] = friction_scalar(w, bd, bk, bs, ws)
 
 
 class WheelFrictionParams(ComponentParams):

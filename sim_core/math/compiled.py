@@ -25,8 +25,10 @@ Two decorators, by who calls the function:
   safely, is :mod:`sim_core.kernel_cache` (which every import of ``sim_core`` goes through
   before this module is loaded).
 
-The generalized ufuncs and element-wise ufuncs made from kernels (:func:`gufunc`,
-:func:`elementwise`) are cached too: they are compiled at import, in the core's build.
+The generalized ufuncs made from kernels (:func:`gufunc`) are cached too, their loops with
+them: they are compiled at import, in the core's build. An element-wise function is a
+generalized ufunc of scalar core dimensions (``"(),()->()"``), not numba's ``vectorize``,
+whose loop LLVM builds again in every process (0.16 s each as a process starts).
 """
 
 from __future__ import annotations
@@ -34,7 +36,7 @@ from __future__ import annotations
 import re
 from typing import Callable
 
-from numba import guvectorize, njit, vectorize
+from numba import guvectorize, njit
 
 #: every building-block kernel, for the check that no path of the lab compiles one on its own
 KERNELS: list = []
@@ -108,11 +110,6 @@ def part_gufunc(layout: str) -> Callable:
         PartGufunc.by_part.setdefault(PART_UFUNCS[(func.__module__.rsplit(".", 1)[-1], func.__name__)], []).append(g)
         return g
     return wrap
-
-
-def elementwise(n_inputs: int) -> Callable:
-    """A float64 ufunc over a scalar kernel ``f(*inputs) -> value``."""
-    return vectorize(["float64(" + ", ".join(["float64"] * n_inputs) + ")"], cache=True)
 
 
 def _arg_type(core: str, output: bool) -> str:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from sim_core.math.compiled import elementwise, gufunc, kernel
+from sim_core.math.compiled import gufunc, kernel
 from sim_core.math.lane_elementary import lane_exp
 
 
@@ -40,7 +40,9 @@ def sig_scalar(x: float, a: float) -> float:
     return x * 0.0
 
 
-_sig = elementwise(2)(sig_scalar)
+@gufunc("(),()->()")
+def _sig(x, a, out):
+    out[0] = sig_scalar(x, a)
 
 
 @kernel
@@ -143,7 +145,9 @@ def clip_scalar(x: float, limit: float) -> float:
     return x
 
 
-_clip = elementwise(2)(clip_scalar)
+@gufunc("(),()->()")
+def _clip(x, limit, out):
+    out[0] = clip_scalar(x, limit)
 
 
 def saturate(x: ArrayLike, limit: ArrayLike | None) -> NDArray[np.float64]:
