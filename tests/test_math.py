@@ -239,6 +239,80 @@ def test_lane_exp_and_log_are_within_one_ulp():
     _assert_cache_sealed()
 
 
+def _decimal_half_pi(digits: int) -> "decimal.Decimal":
+    """π/2 to ``digits`` digits, by Machin's formula π = 16 atan(1/5) - 4 atan(1/239)."""
+    import decimal
+
+    eps = decimal.Decimal(10) ** -(digits + 5)
+
+    def atan_inv(k: int) -> decimal.Decimal:  # atan(1/k) = Σ (-1)^i / ((2i + 1) k^(2i+1))
+        total, power, n = decimal.Decimal(0), decimal.Decimal(1) / k, 0
+        while power > eps:
+            total += (power if n % 2 == 0 else -power) / (2 * n + 1)
+            power /= k * k
+            n += 1
+        return total
+
+    return (16 * atan_inv(5) - 4 * atan_inv(239)) / 2
+
+
+def _decimal_sin_cos(x: float, half_pi: "decimal.Decimal", digits: int = 70) -> tuple[float, float]:
+    """sin x and cos x of a double in decimal arithmetic: x reduced by the nearest multiple of
+    π/2, then the Taylor series of the remainder (|r| <= π/4)."""
+    import decimal
+
+    with decimal.localcontext() as ctx:
+        ctx.prec = digits
+        eps = decimal.Decimal(10) ** -(digits + 5)
+        X = decimal.Decimal(x)
+        n = int((X / half_pi).to_integral_value(decimal.ROUND_HALF_EVEN))
+        r = X - n * half_pi
+        s, c, term, k = decimal.Decimal(0), decimal.Decimal(0), decimal.Decimal(1), 0
+        while k < 2 or abs(term) > eps * (abs(s) + abs(c)):  # term = r^k / k!, until negligible
+            s, c = (s, c + term) if k % 4 == 0 else (s + term, c) if k % 4 == 1 else \
+                (s, c - term) if k % 4 == 2 else (s - term, c)
+            k += 1
+            term = term * r / k
+        sin, cos = [(s, c), (c, -s), (-s, -c), (-c, s)][n % 4]
+        return float(sin), float(cos)
+
+
+def test_lane_sin_cos_are_within_one_ulp():
+    """The branch-free sine and cosine that the quadrotor's Euler kinematics use (every path:
+    ``euler_trig_into``, and the compiled loop's vectorised lanes) against 70-digit decimal
+    arithmetic: within 1 ulp over small, ordinary, near-multiples-of-π/2 and large arguments
+    up to SIN_COS_MAX; past it, and at ±inf and nan, the C library's values; sin(-0) = -0;
+    the lanes (sin_cos_lanes) give what one argument at a time does."""
+    from sim_core.math.lane_elementary import SIN_COS_MAX, lane_sin_cos, sin_cos, sin_cos_lanes
+
+    rng = np.random.default_rng(17)
+    near = np.arange(-40, 41) * (np.pi / 2)
+    xs = np.concatenate([rng.uniform(-4, 4, 1500), rng.uniform(-1e-6, 1e-6, 200), rng.uniform(-100, 100, 500),
+                         rng.uniform(-SIN_COS_MAX, SIN_COS_MAX, 300), near, np.nextafter(near, np.inf),
+                         np.nextafter(near, -np.inf), [0.6283185307179586, 0.7853981633974483, 1e-300, 5e-324]])
+    got = np.array([lane_sin_cos(x) for x in xs])
+    import decimal
+
+    with decimal.localcontext() as ctx:
+        ctx.prec = 80
+        half_pi = _decimal_half_pi(80)
+    want = np.array([_decimal_sin_cos(float(x), half_pi) for x in xs])
+    for i, name in enumerate(("sin", "cos")):
+        nonzero = want[:, i] != 0.0
+        ulps = _ulps(got[nonzero, i], want[nonzero, i])
+        assert ulps.max() <= 1.0, (name, xs[nonzero][ulps.argmax()], ulps.max())
+    s, c = lane_sin_cos(-0.0)
+    assert s == 0.0 and np.signbit(s) and c == 1.0
+    with np.errstate(all="ignore"):
+        for x in (SIN_COS_MAX * 1.01, -2e6, 1e300, np.inf, -np.inf, np.nan):
+            np.testing.assert_array_equal(sin_cos(x), (np.sin(x), np.cos(x)), err_msg=str(x))
+        a = np.concatenate([xs[:40], [1e7, np.nan, -np.inf], xs[40:45]])
+        S, C = np.zeros_like(a), np.zeros_like(a)
+        sin_cos_lanes(len(a), a, S, C)
+        np.testing.assert_array_equal(np.stack([S, C], 1), np.array([sin_cos(x) for x in a]))
+    _assert_cache_sealed()
+
+
 def test_sig_of_log_agrees_with_sig():
     """The branch-free power of the law's lanes gives sig() to 1e-14 (relative), with sign(0)
     = 0 and nan kept, whichever form it is told to take (by the exponential, as |x| sqrt|x|

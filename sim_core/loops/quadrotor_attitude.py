@@ -17,7 +17,9 @@ which LLVM evaluates four at a time;
 :func:`~sim_core.controllers.constrained_backstepping.constrained_backstepping_lanes`; a
 member at a time when the block's members differ in the law's scalar gains), then every
 member's derivative. The law's lanes are a C function of their own (:func:`law_lanes`),
-which the segment kernel calls through its address: compiled once, not at each call site. A member's numbers do not depend on the members stepped with it. The
+which the segment kernel calls through its address: compiled once, not at each call site.
+The sines and cosines of the block's angles are lanes too (:func:`_block_trig`). A member's
+numbers do not depend on the members stepped with it. The
 loop writes the state and the stage-1 command at every recording step; :func:`advance`
 rebuilds the stage-1 signals of those steps from them with the components' own batched
 functions (:func:`recorded_aux`). It samples the metrics itself (:func:`metric_row`: Θ, Θ̇,
@@ -58,10 +60,10 @@ from sim_core.controllers.quadrotor_pd import quadrotor_pd_into
 from sim_core.disturbances.time_functions import Constant
 from sim_core.math.compiled import kernel
 from sim_core.math.functions import clip_scalar
+from sim_core.math.lane_elementary import sin_cos_lanes
 from sim_core.observers.finite_time_disturbance import filtered_estimate_scalar, filtered_rates_scalar, rho_scalar
 from sim_core.plants.quadrotor_attitude import (
     euler_rate_matrix_of,
-    euler_trig_into,
     gyroscopic_into,
     mat3vec_into,
     quadrotor_derivative_into,
@@ -258,7 +260,8 @@ def _segment(x, gains, ref, Jd, d, obs_par, frozen, u_held, rec_x, rec_u, div_st
                                f(obs_par), float(h), float(limit), frozen, u_held, rec_x, rec_u, div_step, div_col,
                                np.zeros((nb, 2, 3, 3)), np.zeros((nb, N_VEC3, 4)), np.zeros((nb, N_ROWS, width)),
                                np.zeros(ROW_HEAD + n_ch + n_in), lanes,
-                               np.zeros((len(TERMS), 3 * nb)), i64(kinds), f(pars), acc, i64(m_off), i64(m_len),
+                               np.zeros((len(TERMS), 3 * nb)), np.zeros((3, 2 * nb)), i64(kinds), f(pars), acc,
+                               i64(m_off), i64(m_len),
                                i64(m_mode), i64(m_comp), e_acc, i64(e_off), i64(e_len), i64(e_base))
 
 
@@ -350,10 +353,21 @@ def _block_law(lanes, L, TL, gains, b0, nb, same_gains, rule):
 
 
 @kernel
+def _block_trig(AN, nb, vecs):
+    """The sines and cosines of the ``nb`` block members' φ and θ (row 0 of ``AN``, lanes 2m
+    and 2m + 1 for member m) in one vectorised pass (:func:`sin_cos_lanes`: the values of
+    :func:`euler_trig_into`), into each member's trig scratch ``vecs[m, 18]``."""
+    sin_cos_lanes(2 * nb, AN[0], AN[1], AN[2])
+    for m in range(nb):
+        t = vecs[m, 18]
+        t[0], t[1], t[2], t[3] = AN[1, 2 * m], AN[2, 2 * m], AN[1, 2 * m + 1], AN[2, 2 * m + 1]
+
+
+@kernel
 def _measure(xs, Jd, obs_kind, obs_at, par, trig, W, x2, gyro, est):
-    """The sines and cosines of Θ, W(Θ), Θ̇ and the observer's estimate (d̂ for the filtered
-    η̇2, d̃ for the exact one) of one member at state ``xs``."""
-    euler_trig_into(xs[0:3], trig)
+    """W(Θ), Θ̇ and the observer's estimate (d̂ for the filtered η̇2, d̃ for the exact one) of
+    one member at state ``xs``, from the sines and cosines of its Θ in ``trig``
+    (:func:`_block_trig`)."""
     euler_rate_matrix_of(trig, W)
     mat3vec_into(W, xs[3:6], x2)
     if obs_kind == FILTERED_OBSERVER:
@@ -461,14 +475,15 @@ def _signal_row(xs, x2, ref, tau, u, T, ch, up, n_ch, n_in, row):
 
 @segment_kernel
 def quadrotor_attitude_segment(lanes, x, opts, gains, ref, Jd, M, A, lim, D, d, obs_at, obs_par, h, limit, frozen, u_held,
-                               rec_x, rec_u, div_step, div_col, mats, vecs, rows, row, L, TL, kinds, pars, acc, m_off,
+                               rec_x, rec_u, div_step, div_col, mats, vecs, rows, row, L, TL, AN, kinds, pars, acc, m_off,
                                m_len, m_mode, m_comp, e_acc, e_off, e_len, e_base):
     """``opts[0]`` RK4 steps from step ``opts[1]`` for every member of ``x`` (B, n_x), in
     place (``opts``: the integers of :func:`_segment`; ``mats``, ``vecs``, ``rows``: scratch
     per member of a block, ``row``: the signal row, ``L`` and ``TL``: the block's law lanes
-    and their terms). Every ``opts[10]``-th step (0: never) the metrics take their stage-1
-    sample of the signal row (:func:`~sim_core.loops.loop_metrics.sample_row`) into ``acc``
-    and, for overshoot and crossing, ``e_acc``."""
+    and their terms, ``AN``: its angles' lanes and their sines and cosines). Every
+    ``opts[10]``-th step (0: never) the metrics take their stage-1 sample of the signal row
+    (:func:`~sim_core.loops.loop_metrics.sample_row`) into ``acc`` and, for overshoot and
+    crossing, ``e_acc``."""
     n, k0, ctrl_every, law, rule, nu_at, n_ch, obs_kind, obs_on, rec_every, m_every = (
         opts[0], opts[1], opts[2], opts[3], opts[4], opts[5], opts[6], opts[7], opts[8], opts[9], opts[10])
     B = x.shape[0]
@@ -499,6 +514,9 @@ def quadrotor_attitude_segment(lanes, x, opts, gains, ref, Jd, M, A, lim, D, d, 
             met = m_every > 0 and k % m_every == 0
             if sampled and k % ctrl_every == 0:  # a new sample of the held command
                 for m in range(nb):
+                    AN[0, 2 * m], AN[0, 2 * m + 1] = x[b0 + m, 0], x[b0 + m, 1]
+                _block_trig(AN, nb, vecs)
+                for m in range(nb):
                     b = b0 + m
                     _measure_into_lanes(x[b], law, nu_at, gains[b], ref[b], Jd[b], obs_kind, obs_at, obs_par[b],
                                         mats[m], vecs[m], L, 3 * m)
@@ -527,7 +545,13 @@ def quadrotor_attitude_segment(lanes, x, opts, gains, ref, Jd, M, A, lim, D, d, 
                     else:
                         for i in range(NX):
                             xs[i] = xb[i] + c * rows[m, s - 1, i]
-                    _measure_into_lanes(xs, law, nu_at, gains[b], ref[b], Jd[b], obs_kind, obs_at, obs_par[b],
+                    AN[0, 2 * m], AN[0, 2 * m + 1] = xs[0], xs[1]
+                _block_trig(AN, nb, vecs)
+                for m in range(nb):
+                    b = b0 + m
+                    if frozen[b] and (s > 0 or not (rec or met)):
+                        continue
+                    _measure_into_lanes(rows[m, 4], law, nu_at, gains[b], ref[b], Jd[b], obs_kind, obs_at, obs_par[b],
                                         mats[m], vecs[m], L, 3 * m)
                 if law == CONSTRAINED:
                     _block_law(lanes, L, TL, gains, b0, nb, same_gains, rule)

@@ -1,5 +1,5 @@
-"""The exponential and the natural logarithm written so that a compiled loop over members can
-evaluate four of them at once (AVX2 lanes): branch-free, from the bits of the argument, with
+"""The exponential, the natural logarithm, the sine and the cosine written so that a compiled
+loop over members can evaluate four of them at once (AVX2 lanes): branch-free, from the bits of the argument, with
 no call into the C library (a library call is one argument at a time and stops LLVM from
 vectorising the loop around it).
 
@@ -19,9 +19,15 @@ branch, and the special values (0, negative, ±inf, nan) are selected at the end
 returned early. ``exp`` returns inf past about 709.78 and 0 below about -745.13, as the
 library does.
 
+Sine and cosine follow fdlibm's ``e_rem_pio2.c`` (x = n π/2 + y, π/2 in three parts) and
+``k_sin.c``/``k_cos.c`` (polynomials on [-π/4, π/4]); :func:`lane_sin_cos` documents what
+is ours.
+
 Used by the laws that raise several errors to fractional powers at every stage (seed-001's
 constrained backstepping and its filter), where the compiled loop evaluates several members'
-axes together (:mod:`sim_core.loops.quadrotor_attitude`).
+axes together (:mod:`sim_core.loops.quadrotor_attitude`), and by the quadrotor's Euler
+kinematics (W(Θ) and its kin, :func:`sim_core.plants.quadrotor_attitude.euler_trig_into`),
+whose sines and cosines that loop takes for a block of members at once.
 """
 
 from __future__ import annotations
@@ -120,3 +126,86 @@ def lane_log(x):
     y = -np.inf if x == 0.0 else y
     y = np.nan if x < 0.0 else y
     return x if (x != x or x == np.inf) else y
+
+
+# sin and cos: fdlibm's reduction by π/2 (e_rem_pio2.c, π/2 in three 33-bit parts and their
+# tails) and its kernels on [-π/4, π/4] (k_sin.c, k_cos.c)
+_INV_PIO2 = 6.36619772367581382433e-01
+_PIO2_1 = 1.57079632673412561417e00
+_PIO2_1T = 6.07710050650619224932e-11
+_PIO2_2 = 6.07710050630396597660e-11
+_PIO2_2T = 2.02226624879595063154e-21
+_PIO2_3 = 2.02226624871116645580e-21
+_PIO2_3T = 8.47842766036889956997e-32
+_S1 = -1.66666666666666324348e-01
+_S2 = 8.33333333332248946124e-03
+_S3 = -1.98412698298579493134e-04
+_S4 = 2.75573137070700676789e-06
+_S5 = -2.50507602534068634195e-08
+_S6 = 1.58969099521155010221e-10
+_C1 = 4.16666666666666019037e-02
+_C2 = -1.38888888888741095749e-03
+_C3 = 2.48015872894767294178e-05
+_C4 = -2.75573143513906633035e-07
+_C5 = 2.08757232129817482790e-09
+_C6 = -1.13596475577881948265e-11
+#: |x| up to which :func:`lane_sin_cos` reduces exactly enough (2^19 π/2: the multiple of
+#: π/2 times each 33-bit part of π/2 stays exact); beyond it, and for inf or nan,
+#: :func:`sin_cos` asks the C library
+SIN_COS_MAX = 823549.6
+
+
+@kernel
+def lane_sin_cos(x):
+    """``(sin x, cos x)`` for ``|x| <=`` :data:`SIN_COS_MAX`, branch-free (see the module
+    docstring): ``x = n π/2 + y0 + y1``, then fdlibm's kernels of ``y0 + y1`` and a quadrant
+    chosen by selects. fdlibm takes the second and third steps of the reduction only when the
+    first one cancels; here every argument takes all three (ours: one path for every lane,
+    and never less accurate). Outside that range the result is meaningless (nan for inf and
+    nan): use :func:`sin_cos`."""
+    fn = (x * _INV_PIO2 + _SHIFT) - _SHIFT  # n, rounded to the nearest
+    r = x - fn * _PIO2_1
+    t = r
+    w = fn * _PIO2_2
+    r = t - w
+    w = fn * _PIO2_2T - ((t - r) - w)
+    t = r
+    w = fn * _PIO2_3
+    r = t - w
+    w = fn * _PIO2_3T - ((t - r) - w)
+    y0 = r - w
+    y1 = (r - y0) - w
+    z = y0 * y0
+    v = z * y0
+    sr = _S2 + z * (_S3 + z * _S4) + z * (z * z) * (_S5 + z * _S6)
+    s = y0 - ((z * (0.5 * y1 - v * sr) - y1) - v * _S1)
+    w = z * z
+    cr = z * (_C1 + z * (_C2 + z * _C3)) + w * w * (_C4 + z * (_C5 + z * _C6))
+    hz = 0.5 * z
+    w = 1.0 - hz
+    c = w + (((1.0 - w) - hz) + (z * cr - y0 * y1))
+    q = fn - 4.0 * np.floor(0.25 * fn)  # n mod 4
+    sin = s if q == 0.0 else (c if q == 1.0 else (-s if q == 2.0 else -c))
+    cos = c if q == 0.0 else (-s if q == 1.0 else (-c if q == 2.0 else s))
+    return sin, cos
+
+
+@kernel
+def sin_cos(x):
+    """``(sin x, cos x)`` of any double: :func:`lane_sin_cos` within its range, else the C
+    library's (one scalar; a loop over lanes calls :func:`lane_sin_cos` and mends the rare
+    lanes outside its range after, as :func:`sin_cos_lanes` does)."""
+    if abs(x) <= SIN_COS_MAX:
+        return lane_sin_cos(x)
+    return np.sin(x), np.cos(x)
+
+
+@kernel
+def sin_cos_lanes(n, a, s, c):
+    """``s[j], c[j] = sin a[j], cos a[j]`` for ``j < n``: one vectorised pass of
+    :func:`lane_sin_cos`, then the C library for the lanes outside its range."""
+    for j in range(n):
+        s[j], c[j] = lane_sin_cos(a[j])
+    for j in range(n):
+        if not abs(a[j]) <= SIN_COS_MAX:
+            s[j], c[j] = np.sin(a[j]), np.cos(a[j])

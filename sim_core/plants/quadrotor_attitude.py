@@ -23,6 +23,7 @@ from pydantic import Field
 from sim_core.math import quat_from_euler321
 from sim_core.math.compiled import gufunc, kernel
 from sim_core.math.functions import matvec
+from sim_core.math.lane_elementary import sin_cos
 from sim_core.plants._base import Plant
 from sim_core.registry import ComponentParams, register
 from sim_core.stacking import stack
@@ -60,8 +61,10 @@ def per_member(v: np.ndarray, like: np.ndarray) -> np.ndarray:
 @kernel
 def euler_trig_into(theta, trig):
     """One member's ``(sin φ, cos φ, sin θ, cos θ)`` into ``trig`` (4), which W, W⁻¹ and Ẇ
-    of the same Θ share."""
-    trig[0], trig[1], trig[2], trig[3] = np.sin(theta[0]), np.cos(theta[0]), np.sin(theta[1]), np.cos(theta[1])
+    of the same Θ share (:func:`~sim_core.math.lane_elementary.sin_cos`, whose values the
+    quadrotor loop's vectorised lanes give too)."""
+    trig[0], trig[1] = sin_cos(theta[0])
+    trig[2], trig[3] = sin_cos(theta[1])
 
 
 @kernel
