@@ -152,6 +152,7 @@ PART_UFUNCS: dict[tuple[str, str], str] = {
     **{("distributed_sync", "_distributed_sync"): "spacecraft_formation",
        ("consensus_pd", "_consensus_pd"): "spacecraft_formation",
        ("tayebi_standin", "_abdessameud_tayebi"): "spacecraft_formation"},
+    ("constrained_backstepping", "_constrained_backstepping"): "quadrotor_attitude",
     **{("adaptive_integral_sliding_mode", "_aismc_command"): "fault_tolerant_spacecraft",
        ("adaptive_integral_sliding_mode", "_aismc_rates"): "fault_tolerant_spacecraft",
        ("quaternion_pid", "_quaternion_pid"): "fault_tolerant_spacecraft",

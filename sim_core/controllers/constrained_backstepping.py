@@ -40,7 +40,7 @@ from pydantic import Field
 from sim_core.controllers._base import Controller
 from sim_core.controllers._euler_torque import euler_torque
 from sim_core.controllers.fast_finite_time_filter import RULES, filter_rate_of_log
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.math.constraint_transform import constraint_scalar
 from sim_core.math.functions import BY_EITHER, BY_EXP, BY_ROOT, clip_scalar, sig_of_log
 from sim_core.math.lane_elementary import lane_log
@@ -113,14 +113,14 @@ def constrained_backstepping_lanes(j0, j1, L, g, rule, T):
 
 @kernel
 def constrained_backstepping_into(x1, x2, x_d, nu_hat, g, rule, T, L):
-    """One member's terms into the rows of ``T`` (11×3, :data:`TERMS`) through lanes 0-2 of
-    ``L`` (scratch, 6×3 or wider): ``x1`` = Θ, ``x2`` = Θ̇, ``x_d`` the set point,
+    """One member's terms into the rows of ``T`` (11×3, :data:`TERMS`) through the lanes of
+    ``L`` (scratch, 6×3): ``x1`` = Θ, ``x2`` = Θ̇, ``x_d`` the set point,
     ``nu_hat`` the filter state, ``g`` the member's :data:`KERNEL_GAINS` row."""
     set_lanes(x1, x2, x_d, nu_hat, g, L, 0)
     constrained_backstepping_lanes(0, 3, L, g, rule, T)
 
 
-@gufunc("(n),(n),(n),(n),(k),(),(m)->(m,n)")
+@part_gufunc("(n),(n),(n),(n),(k),(),(m)->(m,n)")  # compiled with the quadrotor loop, not the core
 def _constrained_backstepping(x1, x2, x_d, nu_hat, g, rule, rows, T):
     constrained_backstepping_into(x1, x2, x_d, nu_hat, g, int(rule), T, np.empty((N_LANE_ROWS, 3)))
 
