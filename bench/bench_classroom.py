@@ -125,7 +125,7 @@ def start_compare(srv, sid, token) -> None:
 def measure(n: int, warmup: float, seconds: float, compare_half: bool = False) -> dict:
     with tempfile.TemporaryDirectory() as d:
         srv = LabServer(Path(d), "--workers", "1", "--max-sessions", str(n), "--max-sessions-per-client", str(n),
-                        "--idle-timeout", "600", start_timeout=180.0)
+                        "--idle-timeout", "600")
         try:
             srv.start()
             t0 = time.perf_counter()

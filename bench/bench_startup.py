@@ -137,7 +137,7 @@ def main() -> int:
                 srv.stop()
     with tempfile.TemporaryDirectory() as d:
         t0 = time.perf_counter()
-        srv = LabServer(Path(d) / "data", "--cache-dir", str(Path(d) / "cache"), start_timeout=300).start()
+        srv = LabServer(Path(d) / "data", "--cache-dir", str(Path(d) / "cache")).start()
         cold = time.perf_counter() - t0
         cold_frame = asyncio.run(first_frame(srv, DEFAULT_SCENARIO))
         srv.stop()

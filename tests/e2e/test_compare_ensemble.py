@@ -43,9 +43,9 @@ def test_compare_ghost_both_traces_and_share_replay(page, browser, lab):
     frame.get_by_text("0 basilisk_mrp").first.wait_for(timeout=20_000)
     assert frame.get_by_text("0 basilisk_mrp").count() >= 3  # attitude error, rate, torque, wheels
     frame.get_by_text("compare (basilisk_mrp)").first.wait_for(timeout=20_000)
-    wait_for(lambda: state(lab, sid)["t"] > 1.0, timeout=40, what="the run to go on")
+    wait_for(lambda: state(lab, sid)["t"] > 1.0, what="the run to go on")
     command(lab, sid, token, cmd="set", path="faults.wheel_x_weak.enabled", value=True)  # on both runs
-    wait_for(lambda: state(lab, sid)["t"] > 4.0, timeout=40, what="the two runs to part")
+    wait_for(lambda: state(lab, sid)["t"] > 4.0, what="the two runs to part")
     sig = state(lab, sid)
     assert not np.allclose(sig["compare"]["signals"]["q"], sig["signals"]["q"])
     frame.get_by_text("attitude error (deg)").scroll_into_view_if_needed()
@@ -100,7 +100,7 @@ def test_ensemble_cloud_band_stats_and_typed_command_errors(page, lab):
     assert np.max(np.asarray(e["p95"]["attitude_error_angle"]) - e["p5"]["attitude_error_angle"]) > 0
     frame.get_by_text("0 p95").first.wait_for(timeout=20_000)  # the band's edges in the charts' legends
     frame.get_by_text("Monte Carlo: 50 members").first.wait_for(timeout=20_000)
-    wait_for(lambda: state(lab, sid)["t"] > 2.5, timeout=40, what="the cloud to spread")
+    wait_for(lambda: state(lab, sid)["t"] > 2.5, what="the cloud to spread")
     frame.get_by_text("attitude error (deg)").scroll_into_view_if_needed()
     page.screenshot(path=str(SCREENSHOTS / "ensemble_cloud.png"))
     ARTIFACTS.mkdir(exist_ok=True)
