@@ -13,9 +13,10 @@ ARTIFACTS = Path(__file__).parent / "artifacts"
 CHROMIUM = os.environ.get("ATTLAB_CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
 ARGS = ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--disable-background-networking",
         "--disable-component-update", "--no-first-run", "--disable-sync"]
-#: ms any action (a click, a fill) may wait: with software GL drawing a scene on a busy
-#: two-core machine, scrolling a button into view has taken longer than Playwright's 30 s
-ACTION_TIMEOUT = 60_000
+#: how long an action or a wait (a click, a fill, an element shown) may take: 0, no limit, as
+#: every wait of the suite (pytest's timeout is the hang guard). With software GL drawing a
+#: scene on a busy two-core machine, scrolling a button into view has taken over 60 s
+ACTION_TIMEOUT = 0
 
 
 def pytest_collection_modifyitems(config, items):

@@ -12,7 +12,7 @@ import numpy as np
 from websockets.sync.client import connect
 
 from tests.e2e.conftest import ACTION_TIMEOUT, ARTIFACTS
-from tests.e2e.test_live_lab import VIEW_TIMEOUT, command, open_live, state, wait_for
+from tests.e2e.test_live_lab import command, open_live, scroll_to, state, wait_for
 
 SCREENSHOTS = Path(__file__).resolve().parents[2] / "docs" / "screenshots"
 
@@ -25,7 +25,7 @@ def finished(lab, sid):
 def test_compare_ghost_both_traces_and_share_replay(page, browser, lab):
     sid, token, frame = open_live(page, lab, "demos/spacecraft_slew")
     pick = frame.get_by_label("Compare with")
-    pick.wait_for(timeout=VIEW_TIMEOUT)
+    pick.wait_for()
     wait_for(lambda: state(lab, sid)["t"] > 0.5, what="the run to start")
     pick.click()
     frame.get_by_role("option", name="basilisk_mrp").click()
@@ -40,15 +40,15 @@ def test_compare_ghost_both_traces_and_share_replay(page, browser, lab):
     assert [(e["t"], e["value"]) for e in ev] == [(0.0, "basilisk_mrp")]
     wait_for(lambda: "Comparing with basilisk_mrp" in page.locator("#lab").inner_text(), what="the page's note")
     # every chart has both traces: the compare run's series are in its legend, and the readout is side by side
-    frame.get_by_text("0 basilisk_mrp").first.wait_for(timeout=20_000)
+    frame.get_by_text("0 basilisk_mrp").first.wait_for()
     assert frame.get_by_text("0 basilisk_mrp").count() >= 3  # attitude error, rate, torque, wheels
-    frame.get_by_text("compare (basilisk_mrp)").first.wait_for(timeout=20_000)
+    frame.get_by_text("compare (basilisk_mrp)").first.wait_for()
     wait_for(lambda: state(lab, sid)["t"] > 1.0, what="the run to go on")
     command(lab, sid, token, cmd="set", path="faults.wheel_x_weak.enabled", value=True)  # on both runs
     wait_for(lambda: state(lab, sid)["t"] > 4.0, what="the two runs to part")
     sig = state(lab, sid)
     assert not np.allclose(sig["compare"]["signals"]["q"], sig["signals"]["q"])
-    frame.get_by_text("attitude error (deg)").scroll_into_view_if_needed()
+    scroll_to(frame.get_by_text("attitude error (deg)"))
     SCREENSHOTS.mkdir(parents=True, exist_ok=True)
     page.screenshot(path=str(SCREENSHOTS / "compare_mode.png"))
 
@@ -85,7 +85,7 @@ def test_compare_ghost_both_traces_and_share_replay(page, browser, lab):
 def test_ensemble_cloud_band_stats_and_typed_command_errors(page, lab):
     sid, token, frame = open_live(page, lab, "demos/spacecraft_slew")
     pick = frame.get_by_label("Monte Carlo members")
-    pick.wait_for(timeout=VIEW_TIMEOUT)
+    pick.wait_for()
     pick.click()
     frame.get_by_role("option", name="50").click()
     wait_for(lambda: state(lab, sid).get("ensemble"), what="the ensemble")
@@ -98,10 +98,10 @@ def test_ensemble_cloud_band_stats_and_typed_command_errors(page, lab):
         lo, med, hi = (np.asarray(e[p][k]) for p in ("p5", "median", "p95"))
         assert np.all(lo <= med) and np.all(med <= hi), k
     assert np.max(np.asarray(e["p95"]["attitude_error_angle"]) - e["p5"]["attitude_error_angle"]) > 0
-    frame.get_by_text("0 p95").first.wait_for(timeout=20_000)  # the band's edges in the charts' legends
-    frame.get_by_text("Monte Carlo: 50 members").first.wait_for(timeout=20_000)
+    frame.get_by_text("0 p95").first.wait_for()  # the band's edges in the charts' legends
+    frame.get_by_text("Monte Carlo: 50 members").first.wait_for()
     wait_for(lambda: state(lab, sid)["t"] > 2.5, what="the cloud to spread")
-    frame.get_by_text("attitude error (deg)").scroll_into_view_if_needed()
+    scroll_to(frame.get_by_text("attitude error (deg)"))
     page.screenshot(path=str(SCREENSHOTS / "ensemble_cloud.png"))
     ARTIFACTS.mkdir(exist_ok=True)
     frame.locator("canvas").first.screenshot(path=str(ARTIFACTS / "ensemble_canvas.png"))
@@ -110,7 +110,7 @@ def test_ensemble_cloud_band_stats_and_typed_command_errors(page, lab):
     with connect(f"ws://127.0.0.1:{lab.port}/ws/live/{sid}?token={token}") as ws:
         got = []
         while len(got) < 5:
-            m = json.loads(ws.recv(timeout=10))
+            m = json.loads(ws.recv())
             if m["type"] == "frame":
                 got.append(m)
     for m in got:
@@ -134,7 +134,7 @@ def test_ensemble_cloud_band_stats_and_typed_command_errors(page, lab):
 
     with connect(f"ws://127.0.0.1:{lab.port}/ws/live/{sid}?token={token}") as ws:
         ws.send(json.dumps({"cmd": "compare", "controller": "main", "gains": [1]}))
-        while (m := json.loads(ws.recv(timeout=10)))["type"] != "reply":
+        while (m := json.loads(ws.recv()))["type"] != "reply":
             pass
     assert not m["ok"] and m["field"] == "gains" and "compare.gains" in m["error"]
     httpx.delete(f"{lab.url}/api/live/{sid}", params={"token": token})

@@ -43,8 +43,7 @@ def test_every_picture_loads_and_the_second_load_is_cached(page, lab):
     page.on("response", lambda r: seen.setdefault(r.url.split("?")[0], r) if "/gallery/pictures/" in r.url else None)
     page.goto(lab.url + "/")
     page.evaluate("document.querySelectorAll('img.picture').forEach(i => { i.loading = 'eager'; })")
-    page.wait_for_function("[...document.querySelectorAll('img.picture')].every(i => i.complete && i.naturalWidth > 0)",
-                           timeout=120_000)
+    page.wait_for_function("[...document.querySelectorAll('img.picture')].every(i => i.complete && i.naturalWidth > 0)")
     srcs = page.locator("img.picture").evaluate_all("els => els.map(e => e.getAttribute('src'))")
     assert len(srcs) == len(catalog.entries())
     for src in srcs:

@@ -12,7 +12,6 @@ from tests.e2e.conftest import ARTIFACTS
 from tests.e2e.test_compare_ensemble import SCREENSHOTS
 
 PEER = "peers/basilisk_mrp_feedback"
-JOB_TIMEOUT = 90_000  # ms
 
 
 def submit_from_form(page, lab, scenario, members, overrides="", seed=None, sweep_path="", sweep_values="", variant=None):
@@ -33,7 +32,7 @@ def submit_from_form(page, lab, scenario, members, overrides="", seed=None, swee
 
 def open_finished(page, lab, job_id):
     page.goto(f"{lab.url}/jobs/{job_id}")
-    page.wait_for_selector("#results[data-drawn='1']", timeout=JOB_TIMEOUT)
+    page.wait_for_selector("#results[data-drawn='1']")
     assert page.locator("#job-status").get_attribute("data-status") == "done"
 
 
@@ -53,7 +52,7 @@ def test_form_submits_a_job_that_is_followed_drawn_and_downloaded(page, lab, tmp
     info = httpx.get(f"{lab.url}/api/jobs/{job_id}").json()
     assert info["members"] == 6 and info["sweep_points"] == 1 and info["scenario"] == "basilisk_mrp_feedback"
     row = page.locator(f"tr.job[data-id='{job_id}']")
-    row.and_(page.locator("[data-status='done']")).wait_for(timeout=JOB_TIMEOUT)
+    row.and_(page.locator("[data-status='done']")).wait_for()
     assert row.locator(".bar").get_attribute("aria-valuenow") == "100"
     assert row.locator(".bar .fill").evaluate("e => e.getBoundingClientRect().width") > 100
     summary = httpx.get(f"{lab.url}/api/jobs/{job_id}/result").json()
@@ -61,7 +60,7 @@ def test_form_submits_a_job_that_is_followed_drawn_and_downloaded(page, lab, tmp
 
     row.locator("a").click()
     page.wait_for_url(f"**/jobs/{job_id}")
-    page.wait_for_selector("#results[data-drawn='1']", timeout=JOB_TIMEOUT)
+    page.wait_for_selector("#results[data-drawn='1']")
     ARTIFACTS.mkdir(exist_ok=True)
     page.screenshot(path=str(ARTIFACTS / "job_page.png"), full_page=True)
     SCREENSHOTS.mkdir(parents=True, exist_ok=True)
@@ -145,10 +144,10 @@ def test_form_shows_the_servers_field_errors(page, lab):
     page.fill("#f-members", "2")
     page.fill("#f-overrides", "controller.nope=1")
     page.click("#f-submit")
-    page.locator("#form-errors").filter(has_text="scenario.controller.mrp_feedback.nope").wait_for(timeout=10_000)
+    page.locator("#form-errors").filter(has_text="scenario.controller.mrp_feedback.nope").wait_for()
     assert page.locator("#submitted-link").count() == 0
     page.fill("#f-overrides", "")
     page.fill("#f-sweep-path", "controller.K")
     page.fill("#f-sweep-values", "")
     page.click("#f-submit")
-    page.locator("#form-errors").filter(has_text="sweep.controller.K").wait_for(timeout=10_000)
+    page.locator("#form-errors").filter(has_text="sweep.controller.K").wait_for()

@@ -8,13 +8,13 @@ import time
 import httpx
 import numpy as np
 import pytest
+from playwright.sync_api import Error as PlaywrightError
 
 from sim_core.catalog import entries
 from sim_core.math import mrp_from_quat
 from tests.e2e.conftest import ACTION_TIMEOUT, ARTIFACTS
 from tests.helpers import wait_until
 
-VIEW_TIMEOUT = 60_000  # ms: the Viser client compiles its shaders in software
 
 
 def state(lab, sid):
@@ -24,6 +24,20 @@ def state(lab, sid):
 def wait_for(fn, what="condition"):
     """``fn()`` once it is truthy, waiting without a time limit (pytest's timeout is the hang guard)."""
     return wait_until(fn, what, poll=0.2)
+
+
+def scroll_to(locator):
+    """Scroll ``locator`` into view, again if the charts redrew it (a new series replaces its
+    element, which Playwright reports as detached instead of finding it again)."""
+    def once():
+        try:
+            locator.scroll_into_view_if_needed()
+            return True
+        except PlaywrightError as e:
+            if "not attached" not in str(e):
+                raise
+            return False
+    wait_for(once, what="the element scrolled into view")
 
 
 def command(lab, sid, token, **cmd):
@@ -38,7 +52,7 @@ def open_live(page, lab, scenario):
     page.wait_for_url("**/live/*?token=*")
     sid, token = page.url.split("/live/")[1].split("?token=")
     frame = page.frame_locator("#viewer")
-    frame.locator("canvas").first.wait_for(timeout=VIEW_TIMEOUT)
+    frame.locator("canvas").first.wait_for()
     return sid, token, frame
 
 
@@ -63,7 +77,7 @@ def test_live_scenario_renders(page, lab, scenario, kind):
     from PIL import Image
 
     sid, token, frame = open_live(page, lab, scenario)
-    frame.get_by_text("Play / pause").wait_for(timeout=VIEW_TIMEOUT)
+    frame.get_by_text("Play / pause").wait_for()
     wait_for(lambda: state(lab, sid)["t"] > 0.2, what="the simulation to run")
     time.sleep(1.5)
     png = frame.locator("canvas").first.screenshot()
@@ -87,11 +101,11 @@ def test_panel_fault_controller_share_and_presenter(page, browser, lab):
     sid, token, frame = open_live(page, lab, "demos/spacecraft_slew")
     names = display_labels("demos/spacecraft_slew")
     fault = frame.get_by_label(names["faults.wheel_x_weak"].label, exact=True)  # the scenario's display name
-    fault.wait_for(timeout=VIEW_TIMEOUT)
+    fault.wait_for()
     gain = names["controller.kp"]
     assert gain.symbol and gain.unit  # a gain shows its symbol and unit
-    frame.get_by_text(f"{gain.symbol} [{gain.unit}]", exact=True).first.wait_for(timeout=VIEW_TIMEOUT)
-    frame.get_by_text(names["controller"].label).first.wait_for(timeout=VIEW_TIMEOUT)  # the controller legend
+    frame.get_by_text(f"{gain.symbol} [{gain.unit}]", exact=True).first.wait_for()
+    frame.get_by_text(names["controller"].label).first.wait_for()  # the controller legend
     s0 = state(lab, "" + sid)["signals"]
     assert s0["actuator_output"][0] == pytest.approx(s0["actuator_before_faults"][0])
 
@@ -100,7 +114,7 @@ def test_panel_fault_controller_share_and_presenter(page, browser, lab):
     ev = wait_for(lambda: [e for e in state(lab, sid)["events"] if e["path"] == "faults.wheel_x_weak.enabled"],
                   what="the fault event")
     assert ev[0]["value"] is True
-    page.locator("#timeline li.event").first.wait_for(timeout=10_000)
+    page.locator("#timeline li.event").first.wait_for()
     assert "faults.wheel_x_weak.enabled" in page.locator("#timeline").inner_text()
     time.sleep(0.5)
     sig = state(lab, sid)["signals"]
@@ -150,7 +164,7 @@ def test_panel_fault_controller_share_and_presenter(page, browser, lab):
     viewer.set_default_timeout(ACTION_TIMEOUT)  # as the fixture's pages
     viewer.goto(f"{lab.url}/live/{sid}/view")
     vf = viewer.frame_locator("#viewer")
-    vf.get_by_text("presenter view: watching only").wait_for(timeout=VIEW_TIMEOUT)
+    vf.get_by_text("presenter view: watching only").wait_for()
     assert vf.get_by_label("Controller", exact=True).count() == 0
     assert vf.get_by_text("Play / pause").count() == 0
     assert viewer.locator("#share-btn").count() == 0
@@ -169,7 +183,7 @@ def test_xuanmung2025_panel_switches_law_options_observer_and_rotor_fault(page, 
     sid, token, frame = open_live(page, lab, "xuanmung2025/flight_step")
     names = display_labels("xuanmung2025/flight_step")
     rotor = frame.get_by_label(names["faults.rotor2_stuck"].label, exact=True)
-    rotor.wait_for(timeout=VIEW_TIMEOUT)
+    rotor.wait_for()
     wait_for(lambda: state(lab, sid)["t"] > 0.6, what="the run to pass the fault onset")
     png = frame.locator("canvas").first.screenshot()
     ARTIFACTS.mkdir(exist_ok=True)

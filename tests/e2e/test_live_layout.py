@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from tests.e2e.conftest import ACTION_TIMEOUT, ARTIFACTS
-from tests.e2e.test_live_lab import VIEW_TIMEOUT, command, state, wait_for
+from tests.e2e.test_live_lab import command, state, wait_for
 
 WIDTH, HEIGHT = 1366, 768
 
@@ -31,7 +31,7 @@ def _open(page, lab, scenario):
     page.wait_for_url("**/live/*?token=*")
     sid, token = page.url.split("/live/")[1].split("?token=")
     frame = page.frame_locator("#viewer")
-    frame.get_by_text("Play / pause").wait_for(timeout=VIEW_TIMEOUT)
+    frame.get_by_text("Play / pause").wait_for()
     return sid, token, frame
 
 
@@ -44,7 +44,7 @@ def _rect(locator) -> dict:
 def test_view_panel_and_two_charts_fit_1366x768(small_page, lab, scenario):
     page = small_page
     sid, token, frame = _open(page, lab, scenario)
-    frame.locator(".uplot").nth(1).wait_for(timeout=VIEW_TIMEOUT)
+    frame.locator(".uplot").nth(1).wait_for()
     wait_for(lambda: state(lab, sid)["t"] > 0.3, what="the run to start")
     page.screenshot(path=str(ARTIFACTS / f"layout_{scenario.split('/')[1]}.png"))
 
@@ -87,8 +87,8 @@ def test_session_data_downloads_as_csv_and_its_charts_as_png(small_page, lab):
 
     # the view draws two spacecraft in software GL: on a busy machine the page can take longer
     # than Playwright's default 30 s to scroll the link into view
-    with page.expect_download(timeout=VIEW_TIMEOUT) as dl:
-        page.locator("#download-csv").click(timeout=VIEW_TIMEOUT)
+    with page.expect_download() as dl:
+        page.locator("#download-csv").click()
     assert dl.value.suggested_filename.endswith(".csv")
     rows = list(csv.reader(io.StringIO(open(dl.value.path(), encoding="utf-8").read())))
     head, body = rows[0], rows[1:]
@@ -111,8 +111,8 @@ def test_session_data_downloads_as_csv_and_its_charts_as_png(small_page, lab):
     assert sim.t == pytest.approx(t[-1], abs=1e-9)
     np.testing.assert_allclose(q[-1], sim.signals_now()["q"][0], atol=1e-9)
 
-    with page.expect_download(timeout=VIEW_TIMEOUT) as dl:
-        page.locator("#download-png").click(timeout=VIEW_TIMEOUT)
+    with page.expect_download() as dl:
+        page.locator("#download-png").click()
     assert dl.value.suggested_filename.endswith(".png")
     img = Image.open(dl.value.path())
     charts = [c for c in view_for(sim).charts(sim) if c[1] in sim.signals_now()]
