@@ -132,7 +132,6 @@ def lane_log(x):
 # tails) and its kernels on [-π/4, π/4] (k_sin.c, k_cos.c)
 _INV_PIO2 = 6.36619772367581382433e-01
 _PIO2_1 = 1.57079632673412561417e00
-_PIO2_1T = 6.07710050650619224932e-11
 _PIO2_2 = 6.07710050630396597660e-11
 _PIO2_2T = 2.02226624879595063154e-21
 _PIO2_3 = 2.02226624871116645580e-21
@@ -156,6 +155,15 @@ SIN_COS_MAX = 823549.6
 
 
 @kernel
+def _reduction_step(t, fn, part, tail):
+    """A further step of fdlibm's reduction (e_rem_pio2.c): ``t`` less ``fn`` times the next
+    33-bit part of π/2, and that subtraction's rounding error with the part's tail."""
+    w = fn * part
+    r = t - w
+    return r, fn * tail - ((t - r) - w)
+
+
+@kernel
 def lane_sin_cos(x):
     """``(sin x, cos x)`` for ``|x| <=`` :data:`SIN_COS_MAX`, branch-free (see the module
     docstring): ``x = n π/2 + y0 + y1``, then fdlibm's kernels of ``y0 + y1`` and a quadrant
@@ -164,15 +172,8 @@ def lane_sin_cos(x):
     and never less accurate). Outside that range the result is meaningless (nan for inf and
     nan): use :func:`sin_cos`."""
     fn = (x * _INV_PIO2 + _SHIFT) - _SHIFT  # n, rounded to the nearest
-    r = x - fn * _PIO2_1
-    t = r
-    w = fn * _PIO2_2
-    r = t - w
-    w = fn * _PIO2_2T - ((t - r) - w)
-    t = r
-    w = fn * _PIO2_3
-    r = t - w
-    w = fn * _PIO2_3T - ((t - r) - w)
+    r, w = _reduction_step(x - fn * _PIO2_1, fn, _PIO2_2, _PIO2_2T)
+    r, w = _reduction_step(r, fn, _PIO2_3, _PIO2_3T)
     y0 = r - w
     y1 = (r - y0) - w
     z = y0 * y0
