@@ -10,7 +10,7 @@ from sim_core.controllers.fast_finite_time_filter import chi3_exponent, filter_r
 from sim_core.math import sig
 from sim_core.math.constraint_transform import constraint_transform
 from sim_core.observers.finite_time_disturbance import exponents, rho
-from sim_core.plants.quadrotor_attitude import euler_rate_matrix, euler_rate_matrix_dot
+from sim_core.plants.quadrotor_attitude import euler_rate_matrix, euler_rate_matrix_dot, euler_rate_matrix_inverse
 from sim_core.scenario import apply_overrides, variant_document
 from sim_core.simulation import Simulation
 from tests.helpers import verify_rows as run_verify
@@ -47,6 +47,19 @@ def test_euler_rate_matrix_derivative_by_finite_differences():
     h = 1e-6
     fd = (euler_rate_matrix(th + h * thd) - euler_rate_matrix(th - h * thd)) / (2 * h)
     np.testing.assert_allclose(euler_rate_matrix_dot(th, thd), fd, atol=1e-8)
+
+
+def test_euler_rate_matrix_is_eq_38():
+    """W(Θ) of eq. (38) from numpy's own sine, cosine and tangent, and W⁻¹ its inverse: the
+    kernels take tan θ and the 1/cos θ ratios from the shared trig scratch
+    (``euler_trig_ratios_into``), so a ratio in the wrong slot shows here."""
+    th = rng.uniform(-1.2, 1.2, (50, 3))
+    sp, cp, tt, ct = np.sin(th[:, 0]), np.cos(th[:, 0]), np.tan(th[:, 1]), np.cos(th[:, 1])
+    one, zero = np.ones(50), np.zeros(50)
+    W = np.stack([np.stack([one, sp * tt, cp * tt], -1), np.stack([zero, cp, -sp], -1),
+                  np.stack([zero, sp / ct, cp / ct], -1)], -2)
+    np.testing.assert_allclose(euler_rate_matrix(th), W, rtol=1e-14, atol=1e-15)
+    np.testing.assert_allclose(euler_rate_matrix_inverse(th) @ W, np.broadcast_to(np.eye(3), W.shape), atol=1e-13)
 
 
 def test_filter_chi3_rule_and_its_relay():

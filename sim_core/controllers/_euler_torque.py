@@ -19,6 +19,7 @@ import numpy as np
 
 from sim_core.math.compiled import gufunc, kernel
 from sim_core.plants.quadrotor_attitude import (
+    N_TRIG,
     euler_rate_matrix_dot_of,
     euler_rate_matrix_inverse_of,
     euler_trig_into,
@@ -61,7 +62,7 @@ def euler_torque_into(mode, omega, Jd, accel, trig, x2, d_hat, d_err, d_true, ou
 
 @gufunc("(),(n),(n),(n),(n),(n),(n),(n),(n)->(n)")
 def _euler_torque(mode, omega, Jd, accel, theta, x2, d_hat, d_err, d_true, out):
-    trig = np.empty(4)
+    trig = np.empty(N_TRIG)
     euler_trig_into(theta, trig)
     euler_torque_into(int(mode), omega, Jd, accel, trig, x2, d_hat, d_err, d_true, out, np.empty((3, 3)),
                       np.empty(3), np.empty(3))

@@ -63,7 +63,9 @@ from sim_core.math.functions import clip_scalar
 from sim_core.math.lane_elementary import sin_cos_lanes
 from sim_core.observers.finite_time_disturbance import filtered_estimate_scalar, filtered_rates_scalar, rho_scalar
 from sim_core.plants.quadrotor_attitude import (
+    N_TRIG,
     euler_rate_matrix_of,
+    euler_trig_ratios_into,
     gyroscopic_into,
     mat3vec_into,
     quadrotor_derivative_into,
@@ -258,7 +260,7 @@ def _segment(x, gains, ref, Jd, d, obs_par, frozen, u_held, rec_x, rec_u, div_st
     lanes_f = law_lanes(not isinstance(getattr(quadrotor_attitude_segment, "_cache", None), NullCache))
     quadrotor_attitude_segment(lanes_f, x, opts, f(gains), f(ref), f(Jd), f(M), f(A), f(lim), f(D), f(d), i64(obs_at),
                                f(obs_par), float(h), float(limit), frozen, u_held, rec_x, rec_u, div_step, div_col,
-                               np.zeros((nb, 2, 3, 3)), np.zeros((nb, N_VEC3, 4)), np.zeros((nb, N_ROWS, width)),
+                               np.zeros((nb, 2, 3, 3)), np.zeros((nb, N_VEC3, N_TRIG)), np.zeros((nb, N_ROWS, width)),
                                np.zeros(ROW_HEAD + n_ch + n_in), lanes,
                                np.zeros((len(TERMS), 3 * nb)), np.zeros((3, 2 * nb)), i64(kinds), f(pars), acc,
                                i64(m_off), i64(m_len),
@@ -280,9 +282,10 @@ def warm() -> None:
 #: members stepped together: the constrained law's lanes are their axes (three each), so a
 #: block of eight fills three passes of the vectorised loop (LANE_GROUP lanes each)
 MEMBER_BLOCK = 8
-#: rows of a member's 4-vector scratch: 11 unused (the law's terms are in the block's lanes
-#: array), then Θ̇, g(ω), the estimate, two for the torque mapping, the body torque, the stage
-#: command (3 values each) and the sines and cosines of Θ (4)
+#: rows of a member's vector scratch (:data:`N_TRIG` values each): 11 unused (the law's terms
+#: are in the block's lanes array), then Θ̇, g(ω), the estimate, two for the torque mapping,
+#: the body torque, the stage command (3 values each) and the sines and cosines of Θ with
+#: their ratios (:func:`euler_trig_into`)
 N_VEC3 = 19
 #: rows of the state-sized scratch: the 4 stage derivatives, the stage state, the new
 #: state, the channels and the plant input
@@ -355,12 +358,15 @@ def _block_law(lanes, L, TL, gains, b0, nb, same_gains, rule):
 @kernel
 def _block_trig(AN, nb, vecs):
     """The sines and cosines of the ``nb`` block members' φ and θ (row 0 of ``AN``, lanes 2m
-    and 2m + 1 for member m) in one vectorised pass (:func:`sin_cos_lanes`: the values of
-    :func:`euler_trig_into`), into each member's trig scratch ``vecs[m, 18]``."""
+    and 2m + 1 for member m) in one vectorised pass (:func:`sin_cos_lanes`), and their
+    ratios, into each member's trig scratch ``vecs[m, 18]``: the values of
+    :func:`euler_trig_into`. The members' divisions are independent of each other here,
+    off the chains of dependent operations that follow."""
     sin_cos_lanes(2 * nb, AN[0], AN[1], AN[2])
     for m in range(nb):
         t = vecs[m, 18]
         t[0], t[1], t[2], t[3] = AN[1, 2 * m], AN[2, 2 * m], AN[1, 2 * m + 1], AN[2, 2 * m + 1]
+        euler_trig_ratios_into(t)
 
 
 @kernel

@@ -58,23 +58,40 @@ def per_member(v: np.ndarray, like: np.ndarray) -> np.ndarray:
     return v if extra <= 0 else v.reshape(v.shape[:1] + (1,) * extra + v.shape[1:])
 
 
+#: the values of :func:`euler_trig_into`: sin φ, cos φ, sin θ, cos θ, then the ratios of
+#: :func:`euler_trig_ratios_into`
+N_TRIG = 8
+
+
 @kernel
 def euler_trig_into(theta, trig):
-    """One member's ``(sin φ, cos φ, sin θ, cos θ)`` into ``trig`` (4), which W, W⁻¹ and Ẇ
-    of the same Θ share (:func:`~sim_core.math.lane_elementary.sin_cos`, whose values the
-    quadrotor loop's vectorised lanes give too)."""
+    """One member's ``(sin φ, cos φ, sin θ, cos θ)`` and their ratios
+    (:func:`euler_trig_ratios_into`) into ``trig`` (:data:`N_TRIG`), which W, W⁻¹ and Ẇ of the
+    same Θ share (:func:`~sim_core.math.lane_elementary.sin_cos`, whose values the quadrotor
+    loop's vectorised lanes give too)."""
     trig[0], trig[1] = sin_cos(theta[0])
     trig[2], trig[3] = sin_cos(theta[1])
+    euler_trig_ratios_into(trig)
+
+
+@kernel
+def euler_trig_ratios_into(trig):
+    """``(tan θ, sin φ / cos θ, cos φ / cos θ, 1 / cos² θ)`` of ``trig[0:4]`` into
+    ``trig[4:8]``: the divisions of W(Θ) (eq. 38) and of Ẇ that depend on Θ alone, done once
+    for both, with the sines and cosines (ours, for speed: the same operations as before,
+    so the same numbers; in the compiled loop they leave each member's chain of dependent
+    operations from Θ to Θ̇ and to the torque)."""
+    sp, cp, st, ct = trig[0], trig[1], trig[2], trig[3]
+    trig[4], trig[5], trig[6], trig[7] = st / ct, sp / ct, cp / ct, 1.0 / (ct * ct)
 
 
 @kernel
 def euler_rate_matrix_of(trig, W):
     """W(Θ) of eq. (38) into ``W`` (3×3) from :func:`euler_trig_into`'s values."""
-    sp, cp, st, ct = trig[0], trig[1], trig[2], trig[3]
-    tt = st / ct
+    sp, cp, tt = trig[0], trig[1], trig[4]
     W[0, 0], W[0, 1], W[0, 2] = 1.0, sp * tt, cp * tt
     W[1, 0], W[1, 1], W[1, 2] = 0.0, cp, -sp
-    W[2, 0], W[2, 1], W[2, 2] = 0.0, sp / ct, cp / ct
+    W[2, 0], W[2, 1], W[2, 2] = 0.0, trig[5], trig[6]
 
 
 @kernel
@@ -89,10 +106,9 @@ def euler_rate_matrix_inverse_of(trig, W_inv):
 @kernel
 def euler_rate_matrix_dot_of(trig, theta_dot, Wd):
     """Ẇ(Θ, Θ̇) into ``Wd`` (3×3)."""
-    sp, cp, st, ct = trig[0], trig[1], trig[2], trig[3]
+    sp, cp, ct = trig[0], trig[1], trig[3]
     dphi, dth = theta_dot[0], theta_dot[1]
-    tt = st / ct
-    sec2 = 1.0 / (ct * ct)
+    tt, sec2 = trig[4], trig[7]
     Wd[0, 0], Wd[0, 1], Wd[0, 2] = 0.0, cp * tt * dphi + sp * sec2 * dth, -sp * tt * dphi + cp * sec2 * dth
     Wd[1, 0], Wd[1, 1], Wd[1, 2] = 0.0, -sp * dphi, -cp * dphi
     Wd[2, 0], Wd[2, 1], Wd[2, 2] = 0.0, (cp * dphi + sp * tt * dth) / ct, (-sp * dphi + cp * tt * dth) / ct
@@ -128,21 +144,21 @@ def quadrotor_derivative_into(W, omega, torque, Jd, d, dtheta, domega):
 
 @gufunc("(n)->(n,n)")
 def _euler_rate_matrix(theta, W):
-    trig = np.empty(4)
+    trig = np.empty(N_TRIG)
     euler_trig_into(theta, trig)
     euler_rate_matrix_of(trig, W)
 
 
 @gufunc("(n)->(n,n)")
 def _euler_rate_matrix_inverse(theta, W_inv):
-    trig = np.empty(4)
+    trig = np.empty(N_TRIG)
     euler_trig_into(theta, trig)
     euler_rate_matrix_inverse_of(trig, W_inv)
 
 
 @gufunc("(n),(n)->(n,n)")
 def _euler_rate_matrix_dot(theta, theta_dot, Wd):
-    trig = np.empty(4)
+    trig = np.empty(N_TRIG)
     euler_trig_into(theta, trig)
     euler_rate_matrix_dot_of(trig, theta_dot, Wd)
 
