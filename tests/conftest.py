@@ -8,8 +8,8 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 SCENARIOS = ROOT / "scenarios"
-#: the test files that take minutes (cold kernel builds, the browser), run first: with a few
-#: pytest workers (scripts/test), a worker given one of them last would run alone
+#: the test files that take minutes (cold kernel builds, the browser), run first: with one
+#: pytest worker per core (scripts/test), a worker given one of them last would run alone
 LONGEST_FIRST = ("tests/test_kernel_cache.py", "tests/server/test_cold_start.py", "tests/e2e/test_live_lab.py",
                  "tests/e2e/test_compare_ensemble.py", "tests/e2e/test_live_layout.py")
 
