@@ -20,11 +20,11 @@ import numpy as np
 from sim_core.math.compiled import gufunc, kernel
 from sim_core.plants.quadrotor_attitude import (
     N_TRIG,
-    euler_rate_matrix_dot_of,
-    euler_rate_matrix_inverse_of,
+    euler_rate_matrix_dot_entries,
+    euler_rate_matrix_inverse_entries,
     euler_trig_into,
-    gyroscopic_into,
-    mat3vec_into,
+    gyroscopic_of,
+    mat3vec_of,
     measured_euler_rate,
 )
 
@@ -33,39 +33,35 @@ WITH_ESTIMATE, EXACT, PLAIN, INVERT = 0, 1, 2, 3
 
 
 @kernel
-def euler_torque_into(mode, omega, Jd, accel, trig, x2, d_hat, d_err, d_true, out, M, rhs, wdot):
-    """One member's torque for ``Θ̈ = accel`` into ``out``; ``mode`` one of the codes above,
-    ``trig`` the sines and cosines of Θ (``euler_trig_into``), ``d_hat``, ``d_err``,
-    ``d_true`` the observer's d̂, d̃ and the true d_ω (read only in their cases); ``M``
-    (3×3), ``rhs`` and ``wdot`` are scratch."""
-    gyroscopic_into(omega, Jd, out)  # out holds g(ω) until the last line
+def euler_torque_of(mode, w, J, a, trig, x2, d_hat, d_err, d_true):
+    """One member's torque for ``Θ̈ = a``, as a 3-tuple; ``mode`` one of the codes above; ``w``
+    (ω), ``J`` (the inertias), ``a``, ``x2`` (Θ̇) and the observer's d̂, d̃ and the true d_ω
+    (read only in their cases) 3-tuples; ``trig`` the values of ``euler_trig_into`` (a
+    tuple)."""
+    g = gyroscopic_of(w[0], w[1], w[2], J[0], J[1], J[2])
     if mode == WITH_ESTIMATE:
-        for i in range(3):
-            out[i] = Jd[i] * (accel[i] - out[i] - d_hat[i])
-    elif mode == PLAIN:
-        for i in range(3):
-            out[i] = Jd[i] * (accel[i] - out[i])
-    else:
-        euler_rate_matrix_dot_of(trig, x2, M)
-        mat3vec_into(M, omega, rhs)
-        for i in range(3):
-            rhs[i] = accel[i] - rhs[i]
-            if mode == EXACT:
-                rhs[i] = rhs[i] + d_err[i]
-        euler_rate_matrix_inverse_of(trig, M)
-        mat3vec_into(M, rhs, wdot)
-        for i in range(3):
-            if mode == EXACT:
-                wdot[i] = wdot[i] - d_true[i]
-            out[i] = Jd[i] * (wdot[i] - out[i])
+        return J[0] * (a[0] - g[0] - d_hat[0]), J[1] * (a[1] - g[1] - d_hat[1]), J[2] * (a[2] - g[2] - d_hat[2])
+    if mode == PLAIN:
+        return J[0] * (a[0] - g[0]), J[1] * (a[1] - g[1]), J[2] * (a[2] - g[2])
+    wd_w = mat3vec_of(euler_rate_matrix_dot_entries(trig[0], trig[1], trig[3], trig[4], trig[7], x2[0], x2[1]),
+                      w[0], w[1], w[2])
+    r0, r1, r2 = a[0] - wd_w[0], a[1] - wd_w[1], a[2] - wd_w[2]
+    if mode == EXACT:
+        r0, r1, r2 = r0 + d_err[0], r1 + d_err[1], r2 + d_err[2]
+    acc = mat3vec_of(euler_rate_matrix_inverse_entries(trig[0], trig[1], trig[2], trig[3]), r0, r1, r2)
+    if mode == EXACT:
+        acc = (acc[0] - d_true[0], acc[1] - d_true[1], acc[2] - d_true[2])
+    return J[0] * (acc[0] - g[0]), J[1] * (acc[1] - g[1]), J[2] * (acc[2] - g[2])
 
 
 @gufunc("(),(n),(n),(n),(n),(n),(n),(n),(n)->(n)")
 def _euler_torque(mode, omega, Jd, accel, theta, x2, d_hat, d_err, d_true, out):
     trig = np.empty(N_TRIG)
     euler_trig_into(theta, trig)
-    euler_torque_into(int(mode), omega, Jd, accel, trig, x2, d_hat, d_err, d_true, out, np.empty((3, 3)),
-                      np.empty(3), np.empty(3))
+    out[0], out[1], out[2] = euler_torque_of(
+        int(mode), (omega[0], omega[1], omega[2]), (Jd[0], Jd[1], Jd[2]), (accel[0], accel[1], accel[2]),
+        (trig[0], trig[1], trig[2], trig[3], trig[4], trig[5], trig[6], trig[7]), (x2[0], x2[1], x2[2]),
+        (d_hat[0], d_hat[1], d_hat[2]), (d_err[0], d_err[1], d_err[2]), (d_true[0], d_true[1], d_true[2]))
 
 
 def euler_torque(plant, meas: dict[str, np.ndarray], accel: np.ndarray, invert_kinematics: bool = False) -> np.ndarray:

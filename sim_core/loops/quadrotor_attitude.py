@@ -11,16 +11,22 @@ loop does, with the same kernels the components' batched functions call::
     ẋ     = [plant(τ, d), observer(meas, τ), the active law's filter state ν̂1]
     x⁺    = RK4(x, h), divergence check (the member freezes, as in Python)
 
-Members step in blocks of :data:`MEMBER_BLOCK`, in lockstep: at each stage every member's
-state and measurement, then the constrained law once for the whole block's axes (24 lanes,
-which LLVM evaluates four at a time;
+Members step in blocks of :data:`MEMBER_BLOCK`, in lockstep, a member a lane: the block's
+state, its stage states and derivatives are arrays of (value, member) (``XR``), its members'
+parameters and stage signals rows of one array (``S``), and each piece of a stage (the
+measurement, the command, the actuators, the derivative, the RK4 sum) is a loop over the
+block's members on those rows, which LLVM evaluates four members at a time where the math
+has no library call. The math inside is the components' own scalar kernels (the plant's
+W(Θ), g(ω) and eq. 37 as tuples, :func:`~sim_core.controllers._euler_torque.euler_torque_of`,
+the observer's scalar rates), the same operations as the batched functions, so the same
+numbers. The constrained law runs once a stage for the whole block's axes (three lanes a
+member;
 :func:`~sim_core.controllers.constrained_backstepping.constrained_backstepping_lanes`; a
-member at a time when the block's members differ in the law's scalar gains), then every
-member's derivative. The law's lanes are a C function of their own (:func:`law_lanes`),
-which the segment kernel calls through its address: compiled once, not at each call site.
-The sines and cosines of the block's angles are lanes too (:func:`_block_trig`). A member's
-numbers do not depend on the members stepped with it. The
-loop writes the state and the stage-1 command at every recording step; :func:`advance`
+member at a time when the block's members differ in the law's scalar gains), as a C
+function of its own (:func:`law_lanes`), which the segment kernel calls through its
+address: compiled once, not at each call site. The sines and cosines of the block's angles
+are lanes too (:func:`_measure`). A member's numbers do not depend on the members stepped
+with it (tests/test_compiled_quadrotor.py). The loop writes the state and the stage-1 command at every recording step; :func:`advance`
 rebuilds the stage-1 signals of those steps from them with the components' own batched
 functions (:func:`recorded_aux`). It samples the metrics itself (:func:`metric_row`: Θ, Θ̇,
 ω, Θ - Θ_r, the body torque, the command, the constrained law's filter error and virtual
@@ -44,7 +50,7 @@ import numpy as np
 from numba import carray, cfunc, njit
 from numba import types as nbt
 
-from sim_core.controllers._euler_torque import EXACT, INVERT, PLAIN, WITH_ESTIMATE, euler_torque_into
+from sim_core.controllers._euler_torque import EXACT, INVERT, PLAIN, WITH_ESTIMATE, euler_torque_of
 from sim_core.controllers.constrained_backstepping import (
     C1,
     C2,
@@ -64,11 +70,11 @@ from sim_core.math.lane_elementary import sin_cos_lanes
 from sim_core.observers.finite_time_disturbance import filtered_estimate_scalar, filtered_rates_scalar, rho_scalar
 from sim_core.plants.quadrotor_attitude import (
     N_TRIG,
-    euler_rate_matrix_of,
-    euler_trig_ratios_into,
-    gyroscopic_into,
-    mat3vec_into,
-    quadrotor_derivative_into,
+    body_acceleration,
+    euler_rate_matrix_entries,
+    euler_trig_ratios,
+    gyroscopic_of,
+    mat3vec_of,
 )
 from sim_core.loops import Segment
 from sim_core.loops.loop_metrics import excursion_inputs, in_loop, sample_row, stream_inputs
@@ -249,8 +255,9 @@ def _segment(x, gains, ref, Jd, d, obs_par, frozen, u_held, rec_x, rec_u, div_st
     m_every, kinds, pars, m_off, m_len, m_mode, m_comp, e_off, e_len, e_base = metrics
     f = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
     i64 = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
+    if obs_par.shape[1] > N_OBS_PAR:
+        raise ValueError(f"observer gains: at most {N_OBS_PAR} per member, got {obs_par.shape[1]}")
     opts = np.array([n, k0, ctrl_every, law, rule, nu_at, n_ch, obs_kind, obs_on, rec_every, m_every], dtype=np.int64)
-    width = max(x.shape[1], n_ch, D.shape[0], 1)
     n_in = D.shape[0] if D.shape[0] > 0 else n_ch
     nb = MEMBER_BLOCK
     lanes = np.zeros((N_LANE_ROWS, 3 * nb))
@@ -260,8 +267,8 @@ def _segment(x, gains, ref, Jd, d, obs_par, frozen, u_held, rec_x, rec_u, div_st
     lanes_f = law_lanes(not isinstance(getattr(quadrotor_attitude_segment, "_cache", None), NullCache))
     quadrotor_attitude_segment(lanes_f, x, opts, f(gains), f(ref), f(Jd), f(M), f(A), f(lim), f(D), f(d), i64(obs_at),
                                f(obs_par), float(h), float(limit), frozen, u_held, rec_x, rec_u, div_step, div_col,
-                               np.zeros((nb, 2, 3, 3)), np.zeros((nb, N_VEC3, N_TRIG)), np.zeros((nb, N_ROWS, width)),
-                               np.zeros(ROW_HEAD + n_ch + n_in), lanes,
+                               np.zeros((N_XR, x.shape[1], nb)), np.zeros((N_S, nb)),
+                               np.zeros((2, max(n_ch, n_in, 1), nb)), np.zeros(ROW_HEAD + n_ch + n_in), lanes,
                                np.zeros((len(TERMS), 3 * nb)), np.zeros((3, 2 * nb)), i64(kinds), f(pars), acc,
                                i64(m_off), i64(m_len),
                                i64(m_mode), i64(m_comp), e_acc, i64(e_off), i64(e_len), i64(e_base))
@@ -279,17 +286,28 @@ def warm() -> None:
              (1, none, np.zeros((0, N_PAR)), none, none, none, none, none, none, none))
 
 
-#: members stepped together: the constrained law's lanes are their axes (three each), so a
-#: block of eight fills three passes of the vectorised loop (LANE_GROUP lanes each)
-MEMBER_BLOCK = 8
-#: rows of a member's vector scratch (:data:`N_TRIG` values each): 11 unused (the law's terms
-#: are in the block's lanes array), then Θ̇, g(ω), the estimate, two for the torque mapping,
-#: the body torque, the stage command (3 values each) and the sines and cosines of Θ with
-#: their ratios (:func:`euler_trig_into`)
-N_VEC3 = 19
-#: rows of the state-sized scratch: the 4 stage derivatives, the stage state, the new
-#: state, the channels and the plant input
-N_ROWS = 8
+#: members stepped together, a member a lane (their law's lanes are their axes, three each):
+#: at 8, LLVM's vectorised loops over the members (four lanes, unrolled) mostly fell to their
+#: scalar remainder, and the grid took as long as stepping a member at a time; at 32 it takes
+#: about a quarter less CPU (16 was as fast in some runs, slower in others)
+MEMBER_BLOCK = 32
+#: the block's state arrays ``XR`` (:data:`N_XR`, n_x, members): the state, the four stage
+#: derivatives, the stage state and the new state
+XR_X, XR_STAGE, XR_NEW = 0, 5, 6
+N_XR = 7
+#: the rows of the block's member lanes ``S`` (rows, members): the members' parameters
+#: (copied in once a block), then the signals of a stage, 3 values each unless said
+S_REF, S_JD, S_D, S_OBS = 0, 3, 6, 9  # Θ_r, J, d, the observer's gains (N_OBS_PAR)
+N_OBS_PAR = 8
+S_TRIG = S_OBS + N_OBS_PAR  # the N_TRIG values of euler_trig_into
+S_X2 = S_TRIG + N_TRIG  # Θ̇ = W(Θ) ω
+S_GYRO = S_X2 + 3  # g(ω)
+S_EST = S_GYRO + 3  # the observer's d̂ or d̃
+S_U = S_EST + 3  # the stage's command (computed at each stage)
+S_UH = S_U + 3  # the held command (sampled mode)
+S_TAU = S_UH + 3  # the body torque
+S_OK = S_TAU + 3  # 1.0 where the member takes its new state (one value)
+N_S = S_OK + 1
 #: where the signal row's channels start (:func:`metric_row`, :func:`_signal_row`): after Θ,
 #: Θ̇, ω, Θ - Θ_r, τ, the command, the filter error and the virtual rate (3 values each)
 ROW_HEAD = 24
@@ -298,21 +316,6 @@ ROW_HEAD = 24
 #: touches comes from its caller, and the views it passes to the inlined kernels then cost
 #: nothing (with NRT, their atomic reference counts took most of a step's time)
 segment_kernel = njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
-
-
-@kernel
-def _command(law, mode, theta, w, trig, x2, g, ref, Jd, d, est, T, out, M3, rhs, wdot):
-    """One member's command into ``out`` (``est``: the observer's d̂ or d̃, read as
-    ``mode`` says; ``T``: the member's columns of the law's terms, which the constrained law's
-    lanes filled, and whose last row receives the backstepping baseline's Euler
-    acceleration)."""
-    if law == PD:
-        quadrotor_pd_into(theta, w, ref, Jd, g[0], g[1], out)
-        return
-    accel = T[10]
-    if law == BACKSTEPPING:
-        quadrotor_backstepping_into(theta, x2, ref, g[0], g[1], accel)
-    euler_torque_into(mode, w, Jd, accel, trig, x2, est, est, d, out, M3, rhs, wdot)
 
 
 def _law_lanes_c(n, Lp, w, gp, n_gains, rule, Tp):  # pragma: no cover (compiled)
@@ -355,146 +358,260 @@ def _block_law(lanes, L, TL, gains, b0, nb, same_gains, rule):
             lanes(3, L[:, 3 * m:].ctypes, w, gains[b0 + m].ctypes, gains.shape[1], rule, TL[:, 3 * m:].ctypes)
 
 
+
+
+# Each kernel below runs one piece of a stage for the block's nb members, a member a lane:
+# loops over the members innermost, on rows of the block's arrays (XR, S, CH), so that LLVM
+# evaluates four members at a time where the math has no library call.
+
+
 @kernel
-def _block_trig(AN, nb, vecs):
-    """The sines and cosines of the ``nb`` block members' φ and θ (row 0 of ``AN``, lanes 2m
-    and 2m + 1 for member m) in one vectorised pass (:func:`sin_cos_lanes`), and their
-    ratios, into each member's trig scratch ``vecs[m, 18]``: the values of
-    :func:`euler_trig_into`. The members' divisions are independent of each other here,
-    off the chains of dependent operations that follow."""
+def _load_block(x, ref, Jd, d, obs_par, u_held, b0, nb, XR, S):
+    """Members ``b0`` … ``b0 + nb - 1``'s state, parameters and held command into the block."""
+    for m in range(nb):
+        b = b0 + m
+        for i in range(x.shape[1]):
+            XR[XR_X, i, m] = x[b, i]
+        for i in range(3):
+            S[S_REF + i, m], S[S_JD + i, m], S[S_D + i, m], S[S_UH + i, m] = ref[b, i], Jd[b, i], d[b, i], u_held[b, i]
+        for i in range(obs_par.shape[1]):
+            S[S_OBS + i, m] = obs_par[b, i]
+
+
+@kernel
+def _store_block(XR, S, b0, nb, x, u_held):
+    """The block's state and held command back to members ``b0`` … ``b0 + nb - 1``."""
+    for m in range(nb):
+        for i in range(x.shape[1]):
+            x[b0 + m, i] = XR[XR_X, i, m]
+        for i in range(3):
+            u_held[b0 + m, i] = S[S_UH + i, m]
+
+
+@kernel
+def _stage_state(XR, s, c, nb):
+    """Stage ``s``'s state: x (s = 0) or x + c k_s (the same sums as
+    :mod:`sim_core.integrators.rk4`)."""
+    for i in range(XR.shape[1]):
+        if s == 0:
+            for m in range(nb):
+                XR[XR_STAGE, i, m] = XR[XR_X, i, m]
+        else:
+            for m in range(nb):
+                XR[XR_STAGE, i, m] = XR[XR_X, i, m] + c * XR[s, i, m]
+
+
+@kernel
+def _measure(XS, S, AN, nb, obs_kind, obs_at):
+    """The stage's sines and cosines of φ and θ (:func:`sin_cos_lanes`) and their ratios,
+    Θ̇ = W(Θ) ω, g(ω) and the observer's estimate (d̂ for the filtered η̇2, d̃ = γ1 η_e2 for the
+    exact one) of every member at stage state ``XS``."""
+    for m in range(nb):
+        AN[0, m], AN[0, nb + m] = XS[0, m], XS[1, m]
     sin_cos_lanes(2 * nb, AN[0], AN[1], AN[2])
     for m in range(nb):
-        t = vecs[m, 18]
-        t[0], t[1], t[2], t[3] = AN[1, 2 * m], AN[2, 2 * m], AN[1, 2 * m + 1], AN[2, 2 * m + 1]
-        euler_trig_ratios_into(t)
-
-
-@kernel
-def _measure(xs, Jd, obs_kind, obs_at, par, trig, W, x2, gyro, est):
-    """W(Θ), Θ̇ and the observer's estimate (d̂ for the filtered η̇2, d̃ for the exact one) of
-    one member at state ``xs``, from the sines and cosines of its Θ in ``trig``
-    (:func:`_block_trig`)."""
-    euler_rate_matrix_of(trig, W)
-    mat3vec_into(W, xs[3:6], x2)
+        sp, cp, st, ct = AN[1, m], AN[2, m], AN[1, nb + m], AN[2, nb + m]
+        tt, spc, cpc, sec2 = euler_trig_ratios(sp, cp, st, ct)
+        S[S_TRIG, m], S[S_TRIG + 1, m], S[S_TRIG + 2, m], S[S_TRIG + 3, m] = sp, cp, st, ct
+        S[S_TRIG + 4, m], S[S_TRIG + 5, m], S[S_TRIG + 6, m], S[S_TRIG + 7, m] = tt, spc, cpc, sec2
+        p, q, r = XS[3, m], XS[4, m], XS[5, m]
+        S[S_X2, m], S[S_X2 + 1, m], S[S_X2 + 2, m] = mat3vec_of(euler_rate_matrix_entries(sp, cp, tt, spc, cpc), p, q, r)
+        S[S_GYRO, m], S[S_GYRO + 1, m], S[S_GYRO + 2, m] = gyroscopic_of(p, q, r, S[S_JD, m], S[S_JD + 1, m],
+                                                                     S[S_JD + 2, m])
     if obs_kind == FILTERED_OBSERVER:
-        gyroscopic_into(xs[3:6], Jd, gyro)
         xa_dot, eta_hat2, z = obs_at[1], obs_at[3], obs_at[4]
         for i in range(3):
-            est[i] = filtered_estimate_scalar(x2[i], xs[xa_dot + i], xs[z + i], xs[eta_hat2 + i], gyro[i], par[0],
-                                              par[1])
+            for m in range(nb):
+                S[S_EST + i, m] = filtered_estimate_scalar(S[S_X2 + i, m], XS[xa_dot + i, m], XS[z + i, m],
+                                                           XS[eta_hat2 + i, m], S[S_GYRO + i, m], S[S_OBS, m],
+                                                           S[S_OBS + 1, m])
     elif obs_kind == EXACT_OBSERVER:
+        e2 = obs_at[1]
         for i in range(3):
-            est[i] = par[0] * xs[obs_at[1] + i]
+            for m in range(nb):
+                S[S_EST + i, m] = S[S_OBS, m] * XS[e2 + i, m]
 
 
 @kernel
-def _measure_into_lanes(xs, law, nu_at, g, ref, Jd, obs_kind, obs_at, par, mats, vecs, L, at):
-    """:func:`_measure` of one member at ``xs`` into its scratch, and, under the constrained
-    law, its three axes into lanes ``at`` … ``at + 2`` of ``L``."""
-    _measure(xs, Jd, obs_kind, obs_at, par, vecs[18], mats[0], vecs[11], vecs[12], vecs[13])
-    if law == CONSTRAINED:
-        set_lanes(xs[0:3], vecs[11], ref, xs[nu_at:nu_at + 3], g, L, at)
+def _command(law, mode, XS, S, TL, gains, b0, nb, to):
+    """Every member's command into rows ``to`` … ``to + 2`` of ``S``, after :func:`_measure`
+    and (for the constrained law) the law's lanes ``TL``, whose Euler acceleration row the
+    backstepping baseline fills here."""
+    if law == PD:
+        for m in range(nb):
+            quadrotor_pd_into(XS[0:3, m], XS[3:6, m], S[S_REF:S_REF + 3, m], S[S_JD:S_JD + 3, m], gains[b0 + m, 0],
+                              gains[b0 + m, 1], S[to:to + 3, m])
+        return
+    if law == BACKSTEPPING:
+        for m in range(nb):
+            quadrotor_backstepping_into(XS[0:3, m], S[S_X2:S_X2 + 3, m], S[S_REF:S_REF + 3, m], gains[b0 + m, 0],
+                                        gains[b0 + m, 1], TL[10, 3 * m:3 * m + 3])
+    for m in range(nb):
+        t = (S[S_TRIG, m], S[S_TRIG + 1, m], S[S_TRIG + 2, m], S[S_TRIG + 3, m], S[S_TRIG + 4, m], S[S_TRIG + 5, m],
+             S[S_TRIG + 6, m], S[S_TRIG + 7, m])
+        est = (S[S_EST, m], S[S_EST + 1, m], S[S_EST + 2, m])
+        S[to, m], S[to + 1, m], S[to + 2, m] = euler_torque_of(
+            mode, (XS[3, m], XS[4, m], XS[5, m]), (S[S_JD, m], S[S_JD + 1, m], S[S_JD + 2, m]),
+            (TL[10, 3 * m], TL[10, 3 * m + 1], TL[10, 3 * m + 2]), t, (S[S_X2, m], S[S_X2 + 1, m], S[S_X2 + 2, m]),
+            est, est, (S[S_D, m], S[S_D + 1, m], S[S_D + 2, m]))
 
 
 @kernel
-def _derivative(xs, u, law, nu_at, mode, sampled, g, ref, Jd, d, M, A, lim, D, n_ch, obs_kind, obs_at, par, T,
-                mats, vecs, rows, dx):
-    """ẋ of one member at state ``xs`` into ``dx``, after :func:`_measure_into_lanes` and the
-    law's lanes (``T``: the member's columns of their terms); the command (computed here
-    unless ``sampled``, else ``u`` as given) into ``u``. Mirrors :meth:`Simulation._deriv`."""
-    W, M3 = mats[0], mats[1]
-    x2, gyro, est, rhs, wdot, tau = vecs[11], vecs[12], vecs[13], vecs[14], vecs[15], vecs[16]
-    trig = vecs[18]
-    ch, up = rows[6], rows[7]
-    if not sampled:
-        _command(law, mode, xs[0:3], xs[3:6], trig, x2, g, ref, Jd, d, est, T, u, M3, rhs, wdot)
-    # the actuator chain: channels sat(A u), plant input D c, body torque M u_p
+def _actuators(S, u, M, A, lim, D, n_ch, n_in, CH, nb):
+    """The actuator chain of every member's command (rows ``u`` … ``u + 2`` of ``S``):
+    channels ``c = sat(A u)`` into ``CH[0]``, the plant input ``D c`` into ``CH[1]``, the body
+    torque ``M u_p`` into ``S``'s torque rows."""
     for i in range(n_ch):
-        if A.shape[0] > 0:
-            c = 0.0
-            for j in range(3):
-                c += A[i, j] * u[j]
-        else:
-            c = u[i]
-        ch[i] = clip_scalar(c, lim[i]) if lim.shape[0] > 0 else c
-    n_in = D.shape[0] if D.shape[0] > 0 else n_ch
+        for m in range(nb):
+            if A.shape[0] > 0:
+                c = 0.0
+                for j in range(3):
+                    c += A[i, j] * S[u + j, m]
+            else:
+                c = S[u + i, m]
+            CH[0, i, m] = clip_scalar(c, lim[i]) if lim.shape[0] > 0 else c
     for i in range(n_in):
-        if D.shape[0] > 0:
-            s = 0.0
-            for j in range(n_ch):
-                s += D[i, j] * ch[j]
-            up[i] = s
-        else:
-            up[i] = ch[i]
+        for m in range(nb):
+            if D.shape[0] > 0:
+                s = 0.0
+                for j in range(n_ch):
+                    s += D[i, j] * CH[0, j, m]
+                CH[1, i, m] = s
+            else:
+                CH[1, i, m] = CH[0, i, m]
     for i in range(3):
-        if M.shape[0] > 0:
-            s = 0.0
-            for j in range(M.shape[1]):
-                s += M[i, j] * up[j]
-            tau[i] = s
-        else:
-            tau[i] = up[i]
-    for i in range(dx.shape[0]):
-        dx[i] = 0.0  # states of an inactive law stay where they are
-    quadrotor_derivative_into(W, xs[3:6], tau, Jd, d, dx[0:3], dx[3:6])
+        for m in range(nb):
+            if M.shape[0] > 0:
+                s = 0.0
+                for j in range(M.shape[1]):
+                    s += M[i, j] * CH[1, j, m]
+                S[S_TAU + i, m] = s
+            else:
+                S[S_TAU + i, m] = CH[1, i, m]
+
+
+@kernel
+def _derivative(XS, S, TL, K, law, nu_at, obs_kind, obs_at, nb):
+    """ẋ of every member into ``K`` (n_x, members), after :func:`_measure` and
+    :func:`_actuators`: the plant's eqs. (37)-(38) (Θ̇ is :func:`_measure`'s, the same
+    product), the observer's states and the constrained law's filter state ν̂1. Mirrors
+    :meth:`Simulation._deriv`."""
+    for i in range(K.shape[0]):
+        for m in range(nb):
+            K[i, m] = 0.0  # states of an inactive law stay where they are
+    for i in range(3):
+        for m in range(nb):
+            K[i, m] = S[S_X2 + i, m]
+            K[3 + i, m] = body_acceleration(S[S_GYRO + i, m], S[S_TAU + i, m], S[S_JD + i, m], S[S_D + i, m])
     if obs_kind == EXACT_OBSERVER:
         e1, e2 = obs_at[0], obs_at[1]
         for i in range(3):
-            dx[e1 + i] = xs[e2 + i]
-            dx[e2 + i] = -rho_scalar(xs[e1 + i], xs[e2 + i], par[2], par[3], par[4], par[5], par[6], par[7])
+            for m in range(nb):
+                K[e1 + i, m] = XS[e2 + i, m]
+                K[e2 + i, m] = -rho_scalar(XS[e1 + i, m], XS[e2 + i, m], S[S_OBS + 2, m], S[S_OBS + 3, m],
+                                           S[S_OBS + 4, m], S[S_OBS + 5, m], S[S_OBS + 6, m], S[S_OBS + 7, m])
     elif obs_kind == FILTERED_OBSERVER:
         xa, xa_dot, eta_hat1, eta_hat2, z = obs_at[0], obs_at[1], obs_at[2], obs_at[3], obs_at[4]
         for i in range(3):
-            xa_ddot, eta_hat2_dot, z_dot = filtered_rates_scalar(
-                xs[i], x2[i], xs[xa + i], xs[xa_dot + i], xs[eta_hat1 + i], xs[eta_hat2 + i], xs[z + i], tau[i], Jd[i],
-                par[0], par[1], par[2], par[3], par[4], par[5], par[6], par[7])
-            dx[xa + i] = xs[xa_dot + i]
-            dx[xa_dot + i] = xa_ddot
-            dx[eta_hat1 + i] = xs[eta_hat2 + i]
-            dx[eta_hat2 + i] = eta_hat2_dot
-            dx[z + i] = z_dot
+            for m in range(nb):
+                xa_ddot, eta_hat2_dot, z_dot = filtered_rates_scalar(
+                    XS[i, m], S[S_X2 + i, m], XS[xa + i, m], XS[xa_dot + i, m], XS[eta_hat1 + i, m],
+                    XS[eta_hat2 + i, m], XS[z + i, m], S[S_TAU + i, m], S[S_JD + i, m], S[S_OBS, m], S[S_OBS + 1, m],
+                    S[S_OBS + 2, m], S[S_OBS + 3, m], S[S_OBS + 4, m], S[S_OBS + 5, m], S[S_OBS + 6, m],
+                    S[S_OBS + 7, m])
+                K[xa + i, m] = XS[xa_dot + i, m]
+                K[xa_dot + i, m] = xa_ddot
+                K[eta_hat1 + i, m] = XS[eta_hat2 + i, m]
+                K[eta_hat2 + i, m] = eta_hat2_dot
+                K[z + i, m] = z_dot
     if law == CONSTRAINED:
         for i in range(3):
-            dx[nu_at + i] = T[8, i]
+            for m in range(nb):
+                K[nu_at + i, m] = TL[8, 3 * m + i]
 
 
 @kernel
-def _signal_row(xs, x2, ref, tau, u, T, ch, up, n_ch, n_in, row):
-    """The signals the metrics may sample, at the step's start (stage 1, state ``xs``, after
-    :func:`_derivative` filled its scratch), into ``row`` (laid out as :func:`metric_row`):
-    Θ, Θ̇, ω, Θ - Θ_r, the body torque, the command, the constrained law's e_f and ν1, the
+def _signal_row(XS, S, TL, CH, m, u, n_ch, n_in, row):
+    """Member ``m``'s signals the metrics may sample, at the step's start (stage 1, after
+    :func:`_derivative`), into ``row`` (laid out as :func:`metric_row`): Θ, Θ̇, ω, Θ - Θ_r, the
+    body torque, the command (rows ``u`` of ``S``), the constrained law's e_f and ν1, the
     channels and the plant input."""
     for i in range(3):
-        row[i] = xs[i]
-        row[3 + i] = x2[i]
-        row[6 + i] = xs[3 + i]
-        row[9 + i] = xs[i] - ref[i]
-        row[12 + i] = tau[i]
-        row[15 + i] = u[i]
-        row[18 + i] = T[7, i]
-        row[21 + i] = T[1, i]
+        row[i] = XS[i, m]
+        row[3 + i] = S[S_X2 + i, m]
+        row[6 + i] = XS[3 + i, m]
+        row[9 + i] = XS[i, m] - S[S_REF + i, m]
+        row[12 + i] = S[S_TAU + i, m]
+        row[15 + i] = S[u + i, m]
+        row[18 + i] = TL[7, 3 * m + i]
+        row[21 + i] = TL[1, 3 * m + i]
     for i in range(n_ch):
-        row[ROW_HEAD + i] = ch[i]
+        row[ROW_HEAD + i] = CH[0, i, m]
     for i in range(n_in):
-        row[ROW_HEAD + n_ch + i] = up[i]
+        row[ROW_HEAD + n_ch + i] = CH[1, i, m]
+
+
+@kernel
+def _rk4_step(XR, S, frozen, b0, nb, k, sixth, limit, div_step, div_col):
+    """The new state x + h/6 (k1 + 2 (k2 + k3) + k4) of every member; a member whose new
+    state leaves the range freezes where it was (:func:`first_out_of_range`, as in Python),
+    the others take it."""
+    for i in range(XR.shape[1]):
+        for m in range(nb):
+            XR[XR_NEW, i, m] = XR[XR_X, i, m] + sixth * (XR[1, i, m] + 2.0 * (XR[2, i, m] + XR[3, i, m]) + XR[4, i, m])
+    for m in range(nb):
+        b = b0 + m
+        S[S_OK, m] = 0.0
+        if frozen[b]:
+            continue
+        bad = first_out_of_range(XR[XR_NEW, :, m], XR.shape[1], limit)
+        if bad >= 0:
+            frozen[b] = True
+            div_step[b] = k
+            div_col[b] = bad
+        else:
+            S[S_OK, m] = 1.0
+    for i in range(XR.shape[1]):
+        for m in range(nb):
+            if S[S_OK, m] > 0.0:
+                XR[XR_X, i, m] = XR[XR_NEW, i, m]
+
+
+@kernel
+def _stage(lanes, XR, S, CH, L, TL, AN, s, law, mode, command, u, rule, nu_at, gains, b0, nb, same_gains, M, A, lim,
+           D, n_ch, n_in, obs_kind, obs_at):
+    """One RK4 stage ``s`` of the block (its state from :func:`_stage_state`): the
+    measurement, the law's lanes, the command (when ``command``: into rows ``u`` of ``S``),
+    the actuators and the derivative into ``XR[1 + s]``."""
+    XS = XR[XR_STAGE]
+    _measure(XS, S, AN, nb, obs_kind, obs_at)
+    if law == CONSTRAINED:
+        for m in range(nb):
+            set_lanes(XS[0:3, m], S[S_X2:S_X2 + 3, m], S[S_REF:S_REF + 3, m], XS[nu_at:nu_at + 3, m], gains[b0 + m], L,
+                      3 * m)
+        _block_law(lanes, L, TL, gains, b0, nb, same_gains, rule)
+    if command:
+        _command(law, mode, XS, S, TL, gains, b0, nb, u)
+    _actuators(S, u, M, A, lim, D, n_ch, n_in, CH, nb)
+    _derivative(XS, S, TL, XR[1 + s], law, nu_at, obs_kind, obs_at, nb)
 
 
 @segment_kernel
-def quadrotor_attitude_segment(lanes, x, opts, gains, ref, Jd, M, A, lim, D, d, obs_at, obs_par, h, limit, frozen, u_held,
-                               rec_x, rec_u, div_step, div_col, mats, vecs, rows, row, L, TL, AN, kinds, pars, acc, m_off,
-                               m_len, m_mode, m_comp, e_acc, e_off, e_len, e_base):
+def quadrotor_attitude_segment(lanes, x, opts, gains, ref, Jd, M, A, lim, D, d, obs_at, obs_par, h, limit, frozen,
+                               u_held, rec_x, rec_u, div_step, div_col, XR, S, CH, row, L, TL, AN, kinds, pars, acc,
+                               m_off, m_len, m_mode, m_comp, e_acc, e_off, e_len, e_base):
     """``opts[0]`` RK4 steps from step ``opts[1]`` for every member of ``x`` (B, n_x), in
-    place (``opts``: the integers of :func:`_segment`; ``mats``, ``vecs``, ``rows``: scratch
-    per member of a block, ``row``: the signal row, ``L`` and ``TL``: the block's law lanes
-    and their terms, ``AN``: its angles' lanes and their sines and cosines). Every
-    ``opts[10]``-th step (0: never) the metrics take their stage-1 sample of the signal row
-    (:func:`~sim_core.loops.loop_metrics.sample_row`) into ``acc`` and, for overshoot and
-    crossing, ``e_acc``."""
+    place (``opts``: the integers of :func:`_segment`; ``XR``, ``S``, ``CH``: a block's state
+    arrays, member lanes and actuator channels, ``row``: the signal row, ``L`` and ``TL``: the
+    block's law lanes and their terms, ``AN``: its angles' lanes and their sines and
+    cosines). Every ``opts[10]``-th step (0: never) the metrics take their stage-1 sample of
+    the signal row (:func:`~sim_core.loops.loop_metrics.sample_row`) into ``acc`` and, for
+    overshoot and crossing, ``e_acc``."""
     n, k0, ctrl_every, law, rule, nu_at, n_ch, obs_kind, obs_on, rec_every, m_every = (
         opts[0], opts[1], opts[2], opts[3], opts[4], opts[5], opts[6], opts[7], opts[8], opts[9], opts[10])
     B = x.shape[0]
     NX = x.shape[1]
-    NB = mats.shape[0]
+    NB = XR.shape[2]
     sampled = ctrl_every > 0
     if obs_on and obs_kind == FILTERED_OBSERVER:
         mode = WITH_ESTIMATE
@@ -505,6 +622,7 @@ def quadrotor_attitude_segment(lanes, x, opts, gains, ref, Jd, M, A, lim, D, d, 
     else:
         mode = PLAIN
     n_in = D.shape[0] if D.shape[0] > 0 else n_ch
+    u = S_UH if sampled else S_U  # the rows of the command the stages use
     half = 0.5 * h
     sixth = h / 6.0
     for b0 in range(0, B, NB):
@@ -513,89 +631,42 @@ def quadrotor_attitude_segment(lanes, x, opts, gains, ref, Jd, M, A, lim, D, d, 
         for m in range(1, nb):
             for i in range(6, gains.shape[1]):
                 same_gains = same_gains and gains[b0 + m, i] == gains[b0, i]
+        _load_block(x, ref, Jd, d, obs_par, u_held, b0, nb, XR, S)
         r = 0
         for j in range(n):
             k = k0 + j
             rec = rec_every > 0 and k % rec_every == 0
             met = m_every > 0 and k % m_every == 0
-            if sampled and k % ctrl_every == 0:  # a new sample of the held command
-                for m in range(nb):
-                    AN[0, 2 * m], AN[0, 2 * m + 1] = x[b0 + m, 0], x[b0 + m, 1]
-                _block_trig(AN, nb, vecs)
-                for m in range(nb):
-                    b = b0 + m
-                    _measure_into_lanes(x[b], law, nu_at, gains[b], ref[b], Jd[b], obs_kind, obs_at, obs_par[b],
-                                        mats[m], vecs[m], L, 3 * m)
+            if sampled and k % ctrl_every == 0:  # a new sample of the held command, at the step's state
+                _stage_state(XR, 0, 0.0, nb)
+                XS = XR[XR_STAGE]
+                _measure(XS, S, AN, nb, obs_kind, obs_at)
                 if law == CONSTRAINED:
+                    for m in range(nb):
+                        set_lanes(XS[0:3, m], S[S_X2:S_X2 + 3, m], S[S_REF:S_REF + 3, m], XS[nu_at:nu_at + 3, m],
+                                  gains[b0 + m], L, 3 * m)
                     _block_law(lanes, L, TL, gains, b0, nb, same_gains, rule)
-                for m in range(nb):
-                    b = b0 + m
-                    V = vecs[m]
-                    _command(law, mode, x[b, 0:3], x[b, 3:6], V[18], V[11], gains[b], ref[b], Jd[b], d[b], V[13],
-                             TL[:, 3 * m:3 * m + 3], u_held[b], mats[m, 1], V[14], V[15])
-            # RK4 (same stage order and sums as sim_core.integrators.rk4), the block's members
-            # in lockstep: each one's state and measurement, the law's lanes for all of them,
-            # then each one's derivative. A frozen member takes only stage 1, for the signals
-            # its metric and recording steps repeat.
+                _command(law, mode, XS, S, TL, gains, b0, nb, S_UH)
+            # RK4, the block's members in lockstep. Every member takes every stage (a frozen
+            # one too: its state stays, and its stage-1 signals are what its metric and
+            # recording steps repeat).
             for s in range(4):
-                c = h if s == 3 else half
-                for m in range(nb):
-                    b = b0 + m
-                    if frozen[b] and (s > 0 or not (rec or met)):
-                        continue
-                    xb = x[b]
-                    xs = rows[m, 4]
-                    if s == 0:
-                        for i in range(NX):
-                            xs[i] = xb[i]
-                    else:
-                        for i in range(NX):
-                            xs[i] = xb[i] + c * rows[m, s - 1, i]
-                    AN[0, 2 * m], AN[0, 2 * m + 1] = xs[0], xs[1]
-                _block_trig(AN, nb, vecs)
-                for m in range(nb):
-                    b = b0 + m
-                    if frozen[b] and (s > 0 or not (rec or met)):
-                        continue
-                    _measure_into_lanes(rows[m, 4], law, nu_at, gains[b], ref[b], Jd[b], obs_kind, obs_at, obs_par[b],
-                                        mats[m], vecs[m], L, 3 * m)
-                if law == CONSTRAINED:
-                    _block_law(lanes, L, TL, gains, b0, nb, same_gains, rule)
-                for m in range(nb):
-                    b = b0 + m
-                    if frozen[b] and (s > 0 or not (rec or met)):
-                        continue
-                    V = vecs[m]
-                    T = TL[:, 3 * m:3 * m + 3]
-                    xs = rows[m, 4]
-                    u_stage = u_held[b] if sampled else V[17]
-                    _derivative(xs, u_stage, law, nu_at, mode, sampled, gains[b], ref[b], Jd[b], d[b], M, A, lim, D,
-                                n_ch, obs_kind, obs_at, obs_par[b], T, mats[m], V, rows[m], rows[m, s])
-                    if s == 0:
+                _stage_state(XR, s, h if s == 3 else half, nb)
+                _stage(lanes, XR, S, CH, L, TL, AN, s, law, mode, not sampled, u, rule, nu_at, gains, b0, nb,
+                       same_gains, M, A, lim, D, n_ch, n_in, obs_kind, obs_at)
+                if s == 0 and (met or rec):
+                    for m in range(nb):
+                        b = b0 + m
                         if met:
-                            _signal_row(xs, V[11], ref[b], V[16], u_stage, T, rows[m, 6], rows[m, 7], n_ch, n_in, row)
+                            _signal_row(XR[XR_STAGE], S, TL, CH, m, u, n_ch, n_in, row)
                             sample_row(row, k * h, kinds, pars, acc[b], m_off, m_len, m_mode, m_comp, e_acc[b], e_off,
                                        e_len, e_base)
                         if rec:
                             for i in range(NX):
-                                rec_x[b, r, i] = x[b, i]
+                                rec_x[b, r, i] = XR[XR_X, i, m]
                             for i in range(3):
-                                rec_u[b, r, i] = u_stage[i]
+                                rec_u[b, r, i] = S[u + i, m]
             if rec:
                 r += 1
-            for m in range(nb):
-                b = b0 + m
-                if frozen[b]:
-                    continue
-                xb = x[b]
-                k1, k2, k3, k4, xn = rows[m, 0], rows[m, 1], rows[m, 2], rows[m, 3], rows[m, 5]
-                for i in range(NX):
-                    xn[i] = xb[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
-                bad = first_out_of_range(xn, NX, limit)
-                if bad >= 0:
-                    frozen[b] = True
-                    div_step[b] = k
-                    div_col[b] = bad
-                    continue
-                for i in range(NX):
-                    xb[i] = xn[i]
+            _rk4_step(XR, S, frozen, b0, nb, k, sixth, limit, div_step, div_col)
+        _store_block(XR, S, b0, nb, x, u_held)

@@ -75,61 +75,103 @@ def euler_trig_into(theta, trig):
 
 
 @kernel
+def euler_trig_ratios(sp, cp, st, ct):
+    """``(tan θ, sin φ / cos θ, cos φ / cos θ, 1 / cos² θ)`` from the sines and cosines of φ
+    and θ: the divisions of W(Θ) (eq. 38) and of Ẇ that depend on Θ alone, done once for
+    both, with the sines and cosines (ours, for speed: the same operations as dividing in
+    place, so the same numbers)."""
+    return st / ct, sp / ct, cp / ct, 1.0 / (ct * ct)
+
+
+@kernel
 def euler_trig_ratios_into(trig):
-    """``(tan θ, sin φ / cos θ, cos φ / cos θ, 1 / cos² θ)`` of ``trig[0:4]`` into
-    ``trig[4:8]``: the divisions of W(Θ) (eq. 38) and of Ẇ that depend on Θ alone, done once
-    for both, with the sines and cosines (ours, for speed: the same operations as before,
-    so the same numbers; in the compiled loop they leave each member's chain of dependent
-    operations from Θ to Θ̇ and to the torque)."""
-    sp, cp, st, ct = trig[0], trig[1], trig[2], trig[3]
-    trig[4], trig[5], trig[6], trig[7] = st / ct, sp / ct, cp / ct, 1.0 / (ct * ct)
+    """:func:`euler_trig_ratios` of ``trig[0:4]`` into ``trig[4:8]``."""
+    trig[4], trig[5], trig[6], trig[7] = euler_trig_ratios(trig[0], trig[1], trig[2], trig[3])
+
+
+# The matrices below are written once, as 9-tuples in row-major order of the values of
+# euler_trig_into (sin φ, cos φ, sin θ, cos θ, tan θ, sin φ/cos θ, cos φ/cos θ, 1/cos² θ):
+# the quadrotor loop multiplies them in registers, a member a lane (mat3vec_of), and the
+# batched functions write them into arrays (set_mat3).
+
+
+@kernel
+def euler_rate_matrix_entries(sp, cp, tt, spc, cpc):
+    """W(Θ) of eq. (38): ``[[1, sφ tθ, cφ tθ], [0, cφ, -sφ], [0, sφ/cθ, cφ/cθ]]``."""
+    return 1.0, sp * tt, cp * tt, 0.0, cp, -sp, 0.0, spc, cpc
+
+
+@kernel
+def euler_rate_matrix_inverse_entries(sp, cp, st, ct):
+    """W(Θ)⁻¹: ``[[1, 0, -sθ], [0, cφ, sφ cθ], [0, -sφ, cφ cθ]]`` (``ω = W⁻¹ Θ̇``)."""
+    return 1.0, 0.0, -st, 0.0, cp, sp * ct, 0.0, -sp, cp * ct
+
+
+@kernel
+def euler_rate_matrix_dot_entries(sp, cp, ct, tt, sec2, dphi, dth):
+    """Ẇ(Θ, Θ̇), the time derivative of W(Θ) along Θ̇ = (φ̇, θ̇, ψ̇) (ψ̇ does not enter)."""
+    return (0.0, cp * tt * dphi + sp * sec2 * dth, -sp * tt * dphi + cp * sec2 * dth,
+            0.0, -sp * dphi, -cp * dphi,
+            0.0, (cp * dphi + sp * tt * dth) / ct, (-sp * dphi + cp * tt * dth) / ct)
+
+
+@kernel
+def mat3vec_of(M, v0, v1, v2):
+    """``M v`` for a 3×3 ``M`` given as a row-major 9-tuple (the compiled loop's hottest
+    product, written out)."""
+    return (M[0] * v0 + M[1] * v1 + M[2] * v2, M[3] * v0 + M[4] * v1 + M[5] * v2,
+            M[6] * v0 + M[7] * v1 + M[8] * v2)
+
+
+@kernel
+def set_mat3(M, out):
+    """A row-major 9-tuple ``M`` into the 3×3 array ``out``."""
+    out[0, 0], out[0, 1], out[0, 2] = M[0], M[1], M[2]
+    out[1, 0], out[1, 1], out[1, 2] = M[3], M[4], M[5]
+    out[2, 0], out[2, 1], out[2, 2] = M[6], M[7], M[8]
 
 
 @kernel
 def euler_rate_matrix_of(trig, W):
     """W(Θ) of eq. (38) into ``W`` (3×3) from :func:`euler_trig_into`'s values."""
-    sp, cp, tt = trig[0], trig[1], trig[4]
-    W[0, 0], W[0, 1], W[0, 2] = 1.0, sp * tt, cp * tt
-    W[1, 0], W[1, 1], W[1, 2] = 0.0, cp, -sp
-    W[2, 0], W[2, 1], W[2, 2] = 0.0, trig[5], trig[6]
+    set_mat3(euler_rate_matrix_entries(trig[0], trig[1], trig[4], trig[5], trig[6]), W)
 
 
 @kernel
 def euler_rate_matrix_inverse_of(trig, W_inv):
-    """W(Θ)⁻¹ into ``W_inv`` (3×3): ``ω = W⁻¹ Θ̇``."""
-    sp, cp, st, ct = trig[0], trig[1], trig[2], trig[3]
-    W_inv[0, 0], W_inv[0, 1], W_inv[0, 2] = 1.0, 0.0, -st
-    W_inv[1, 0], W_inv[1, 1], W_inv[1, 2] = 0.0, cp, sp * ct
-    W_inv[2, 0], W_inv[2, 1], W_inv[2, 2] = 0.0, -sp, cp * ct
+    """W(Θ)⁻¹ into ``W_inv`` (3×3)."""
+    set_mat3(euler_rate_matrix_inverse_entries(trig[0], trig[1], trig[2], trig[3]), W_inv)
 
 
 @kernel
 def euler_rate_matrix_dot_of(trig, theta_dot, Wd):
     """Ẇ(Θ, Θ̇) into ``Wd`` (3×3)."""
-    sp, cp, ct = trig[0], trig[1], trig[3]
-    dphi, dth = theta_dot[0], theta_dot[1]
-    tt, sec2 = trig[4], trig[7]
-    Wd[0, 0], Wd[0, 1], Wd[0, 2] = 0.0, cp * tt * dphi + sp * sec2 * dth, -sp * tt * dphi + cp * sec2 * dth
-    Wd[1, 0], Wd[1, 1], Wd[1, 2] = 0.0, -sp * dphi, -cp * dphi
-    Wd[2, 0], Wd[2, 1], Wd[2, 2] = 0.0, (cp * dphi + sp * tt * dth) / ct, (-sp * dphi + cp * tt * dth) / ct
+    set_mat3(euler_rate_matrix_dot_entries(trig[0], trig[1], trig[3], trig[4], trig[7], theta_dot[0], theta_dot[1]), Wd)
 
 
 @kernel
 def mat3vec_into(M, v, out):
-    """One member's ``M v`` for a 3×3 ``M`` into ``out`` (written out: the compiled loop's
-    hottest product)."""
-    for i in range(3):
-        out[i] = M[i, 0] * v[0] + M[i, 1] * v[1] + M[i, 2] * v[2]
+    """One member's ``M v`` for a 3×3 array ``M`` into ``out`` (:func:`mat3vec_of`)."""
+    out[0], out[1], out[2] = mat3vec_of((M[0, 0], M[0, 1], M[0, 2], M[1, 0], M[1, 1], M[1, 2], M[2, 0], M[2, 1],
+                                      M[2, 2]), v[0], v[1], v[2])
+
+
+@kernel
+def gyroscopic_of(p, q, r, J1, J2, J3):
+    """g(ω) of eqs. (37)/(40): ``((J2 - J3)/J1 q r, (J3 - J1)/J2 r p, (J1 - J2)/J3 p q)``."""
+    return (J2 - J3) / J1 * q * r, (J3 - J1) / J2 * r * p, (J1 - J2) / J3 * p * q
 
 
 @kernel
 def gyroscopic_into(omega, Jd, out):
-    """One member's g(ω) of eqs. (37)/(40) into ``out``."""
-    J1, J2, J3 = Jd[0], Jd[1], Jd[2]
-    p, q, r = omega[0], omega[1], omega[2]
-    out[0] = (J2 - J3) / J1 * q * r
-    out[1] = (J3 - J1) / J2 * r * p
-    out[2] = (J1 - J2) / J3 * p * q
+    """One member's g(ω) (:func:`gyroscopic_of`) into ``out``."""
+    out[0], out[1], out[2] = gyroscopic_of(omega[0], omega[1], omega[2], Jd[0], Jd[1], Jd[2])
+
+
+@kernel
+def body_acceleration(g, torque, J, d):
+    """One axis of eq. (37): ``ω̇_i = g_i(ω) + u_i / J_i + d_i``."""
+    return g + torque / J + d
 
 
 @kernel
@@ -139,7 +181,7 @@ def quadrotor_derivative_into(W, omega, torque, Jd, d, dtheta, domega):
     mat3vec_into(W, omega, dtheta)
     gyroscopic_into(omega, Jd, domega)
     for i in range(3):
-        domega[i] = domega[i] + torque[i] / Jd[i] + d[i]
+        domega[i] = body_acceleration(domega[i], torque[i], Jd[i], d[i])
 
 
 @gufunc("(n)->(n,n)")
