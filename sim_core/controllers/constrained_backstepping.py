@@ -51,6 +51,10 @@ from sim_core.types import PosFloat, Vector3
 
 #: the law's terms, in the order :func:`constrained_backstepping_into` writes them
 TERMS = ("e1", "nu1", "mu1", "eps2", "mu2", "sigma2", "target", "e_f", "nu_hat_dot", "e2", "accel")
+#: the rows of a terms array: the terms, then the lanes' own scratch, ln|e1|, ln|e2| and
+#: ln|e_f|, which one pass over the lanes writes and the next reads
+LN_E1, LN_E2, LN_EF = len(TERMS), len(TERMS) + 1, len(TERMS) + 2
+N_TERM_ROWS = len(TERMS) + 3
 #: its gains in kernel order (c1, c2 in rad and rad/s, 3 values each, then the scalars)
 KERNEL_GAINS = ("c1", "c2", "chi1", "chi2", "k11", "k12", "k21", "k22", "tau", "rate_cap")
 #: the rows of a lanes array (:func:`constrained_backstepping_lanes`), one column per lane:
@@ -74,36 +78,47 @@ def set_lanes(x1, x2, x_d, nu_hat, g, L, at):
 
 @kernel
 def _lanes(j0, j1, L, chi1, chi2, k11, k12, k21, k22, tau, rate_cap, rule, T, how2):
-    for j in range(j0, j1):
-        c1, c2, nu_hat = L[C1, j], L[C2, j], L[NU, j]
+    # Six passes over the lanes, each a short chain of operations (ours, for speed: one pass
+    # per lane made a chain of three logarithms, four exponentials and a dozen divisions,
+    # which the processor could not overlap across lanes; the same operations, so the same
+    # numbers).
+    for j in range(j0, j1):  # the constraint transforms (16)-(17), e1 and e2
+        c1, c2 = L[C1, j], L[C2, j]
         eps1, mu1, _ = constraint_scalar(L[X1, j], c1)
-        e1 = eps1 - constraint_scalar(L[XD, j], c1)[0]
-        a = abs(e1)
-        ln = lane_log(a)
-        nu1 = -(k11 * sig_of_log(e1, a, ln, chi1, BY_EXP) + k12 * sig_of_log(e1, a, ln, chi2, how2)) / mu1
-        cap = rate_cap * c2
-        nu1 = clip_scalar(nu1, cap) if cap > 0 else nu1
         eps2, mu2, sigma2 = constraint_scalar(L[X2, j], c2)
-        target = nu1 / sigma2
-        e_f = nu_hat - target
-        a = abs(e_f)
-        nu_hat_dot = filter_rate_of_log(e_f, a, lane_log(a), chi1, chi2, tau, rule, how2)
-        e2 = eps2 - nu_hat
-        a = abs(e2)
-        ln = lane_log(a)
-        A = (nu_hat_dot - mu1 * sigma2 * e1 - k21 * sig_of_log(e2, a, ln, chi1, BY_EXP)
+        T[0, j], T[2, j] = eps1 - constraint_scalar(L[XD, j], c1)[0], mu1
+        T[3, j], T[4, j], T[5, j], T[9, j] = eps2, mu2, sigma2, eps2 - L[NU, j]
+    for j in range(j0, j1):
+        T[LN_E1, j], T[LN_E2, j] = lane_log(abs(T[0, j])), lane_log(abs(T[9, j]))
+    for j in range(j0, j1):  # the virtual control (21), the filter's target and error
+        e1 = T[0, j]
+        a, ln = abs(e1), T[LN_E1, j]
+        nu1 = -(k11 * sig_of_log(e1, a, ln, chi1, BY_EXP) + k12 * sig_of_log(e1, a, ln, chi2, how2)) / T[2, j]
+        cap = rate_cap * L[C2, j]
+        nu1 = clip_scalar(nu1, cap) if cap > 0 else nu1
+        target = nu1 / T[5, j]
+        T[1, j], T[6, j], T[7, j] = nu1, target, L[NU, j] - target
+    for j in range(j0, j1):
+        T[LN_EF, j] = lane_log(abs(T[7, j]))
+    for j in range(j0, j1):  # the filter (23)
+        e_f = T[7, j]
+        T[8, j] = filter_rate_of_log(e_f, abs(e_f), T[LN_EF, j], chi1, chi2, tau, rule, how2)
+    for j in range(j0, j1):  # the law (25), a = A/μ2
+        e2 = T[9, j]
+        a, ln = abs(e2), T[LN_E2, j]
+        A = (T[8, j] - T[2, j] * T[5, j] * T[0, j] - k21 * sig_of_log(e2, a, ln, chi1, BY_EXP)
              - k22 * sig_of_log(e2, a, ln, chi2, how2))
-        T[0, j], T[1, j], T[2, j], T[3, j], T[4, j], T[5, j] = e1, nu1, mu1, eps2, mu2, sigma2
-        T[6, j], T[7, j], T[8, j], T[9, j], T[10, j] = target, e_f, nu_hat_dot, e2, A / mu2
+        T[10, j] = A / T[4, j]
 
 
 @kernel
 def constrained_backstepping_lanes(j0, j1, L, g, rule, T):
     """The terms of eqs. (16)-(25) for lanes ``j0 … j1-1`` of ``L`` (:data:`LANE_ROWS` by
     lane: per lane ``x1`` = Θ_i, ``x2`` = Θ̇_i, the set point, the filter state ν̂1 and the
-    bounds) into the same columns of the rows of ``T`` (:data:`TERMS`), with the scalar
-    gains of the :data:`KERNEL_GAINS` row ``g``; the last row is the Euler acceleration
-    ``a = A/μ2`` of eq. (25). χ1 < 1 is taken by its exponential; with χ2 = 1.5 (Table 2)
+    bounds) into the same columns of the rows of ``T`` (:data:`TERMS`, then the lanes'
+    scratch: :data:`N_TERM_ROWS` rows), with the scalar
+    gains of the :data:`KERNEL_GAINS` row ``g``; the term ``accel`` is the Euler
+    acceleration ``a = A/μ2`` of eq. (25). χ1 < 1 is taken by its exponential; with χ2 = 1.5 (Table 2)
     the lanes run without the χ2 exponentials (:func:`sig_of_log`), which changes no value."""
     if g[7] == 1.5:
         _lanes(j0, j1, L, g[6], g[7], g[8], g[9], g[10], g[11], g[12], g[13], rule, T, BY_ROOT)
@@ -113,7 +128,7 @@ def constrained_backstepping_lanes(j0, j1, L, g, rule, T):
 
 @kernel
 def constrained_backstepping_into(x1, x2, x_d, nu_hat, g, rule, T, L):
-    """One member's terms into the rows of ``T`` (11×3, :data:`TERMS`) through the lanes of
+    """One member's terms into the rows of ``T`` (:data:`N_TERM_ROWS`×3, :data:`TERMS`) through the lanes of
     ``L`` (scratch, 6×3): ``x1`` = Θ, ``x2`` = Θ̇, ``x_d`` the set point,
     ``nu_hat`` the filter state, ``g`` the member's :data:`KERNEL_GAINS` row."""
     set_lanes(x1, x2, x_d, nu_hat, g, L, 0)
@@ -125,7 +140,7 @@ def _constrained_backstepping(x1, x2, x_d, nu_hat, g, rule, rows, T):
     constrained_backstepping_into(x1, x2, x_d, nu_hat, g, int(rule), T, np.empty((N_LANE_ROWS, 3)))
 
 
-_ROWS = np.zeros(len(TERMS))  # gives the gufunc its number of rows
+_ROWS = np.zeros(N_TERM_ROWS)  # gives the gufunc its number of rows
 
 
 class ConstrainedBacksteppingParams(ComponentParams):

@@ -56,7 +56,7 @@ from sim_core.controllers.constrained_backstepping import (
     C2,
     LANE_GROUP,
     N_LANE_ROWS,
-    TERMS,
+    N_TERM_ROWS,
     constrained_backstepping_lanes,
     set_lanes,
 )
@@ -269,7 +269,7 @@ def _segment(x, gains, ref, Jd, d, obs_par, frozen, u_held, rec_x, rec_u, div_st
                                f(obs_par), float(h), float(limit), frozen, u_held, rec_x, rec_u, div_step, div_col,
                                np.zeros((N_XR, x.shape[1], nb)), np.zeros((N_S, nb)),
                                np.zeros((2, max(n_ch, n_in, 1), nb)), np.zeros(ROW_HEAD + n_ch + n_in), lanes,
-                               np.zeros((len(TERMS), 3 * nb)), np.zeros((3, 2 * nb)), i64(kinds), f(pars), acc,
+                               np.zeros((N_TERM_ROWS, 3 * nb)), np.zeros((3, 2 * nb)), i64(kinds), f(pars), acc,
                                i64(m_off), i64(m_len),
                                i64(m_mode), i64(m_comp), e_acc, i64(e_off), i64(e_len), i64(e_base))
 
@@ -322,12 +322,12 @@ def _law_lanes_c(n, Lp, w, gp, n_gains, rule, Tp):  # pragma: no cover (compiled
     # lanes from 0: with a first lane known only at run time, numba's negative-index wrap
     # made the lanes' addresses look non-consecutive to LLVM, which left the loop scalar
     constrained_backstepping_lanes(0, n, carray(Lp, (N_LANE_ROWS, w)), carray(gp, n_gains), rule,
-                                   carray(Tp, (len(TERMS), w)))
+                                   carray(Tp, (N_TERM_ROWS, w)))
 
 
 #: the C signature of the law's lanes: ``n`` lanes from the address of the first in a lanes
 #: array of row length ``w``, the scalar gains (address, count), the χ3 rule, and the address
-#: of the same first lane in the terms' array (row length ``w`` too)
+#: of the same first lane in the terms' array (:data:`N_TERM_ROWS` rows of length ``w`` too)
 LAW_LANES_SIG = nbt.void(nbt.int64, nbt.CPointer(nbt.float64), nbt.int64, nbt.CPointer(nbt.float64), nbt.int64,
                          nbt.int64, nbt.CPointer(nbt.float64))
 _law_lanes: dict[bool, object] = {}
