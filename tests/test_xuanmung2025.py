@@ -62,6 +62,47 @@ def test_euler_rate_matrix_is_eq_38():
     np.testing.assert_allclose(euler_rate_matrix_inverse(th) @ W, np.broadcast_to(np.eye(3), W.shape), atol=1e-13)
 
 
+def test_euler_torque_gives_the_asked_euler_acceleration():
+    """The torque mapping (research §4.3): the torque for Θ̈ = a, applied to eq. (37), gives
+    Θ̈ = a, measured by central differences of Θ̇ = W(Θ) ω along the motion (W of eq. 38 from
+    numpy): with the kinematics inverted, a + d̃ with the exact observer's error d̃ (and the
+    true d_ω cancelled), and ω̇ = a in the plain case, which takes Θ̈ ≈ ω̇."""
+    from sim_core.controllers._euler_torque import euler_torque
+
+    class Plant:
+        Jd = np.array([0.0119, 0.0131, 0.0232])
+
+    def W(th):
+        sp, cp, tt, ct = np.sin(th[:, 0]), np.cos(th[:, 0]), np.tan(th[:, 1]), np.cos(th[:, 1])
+        one, zero = np.ones(len(th)), np.zeros(len(th))
+        return np.stack([np.stack([one, sp * tt, cp * tt], -1), np.stack([zero, cp, -sp], -1),
+                         np.stack([zero, sp / ct, cp / ct], -1)], -2)
+
+    n = 40
+    th, w, a = rng.uniform(-0.6, 0.6, (n, 3)), rng.uniform(-1, 1, (n, 3)), rng.uniform(-5, 5, (n, 3))
+    d_err, d_true = rng.uniform(-1, 1, (n, 3)), rng.uniform(-1, 1, (n, 3))
+    J = Plant.Jd
+    g = np.stack([(J[1] - J[2]) / J[0] * w[:, 1] * w[:, 2], (J[2] - J[0]) / J[1] * w[:, 2] * w[:, 0],
+                  (J[0] - J[1]) / J[2] * w[:, 0] * w[:, 1]], -1)
+
+    def euler_accel(u, d):
+        wdot = g + u / J + d
+        thd = np.einsum("bij,bj->bi", W(th), w)
+        h = 1e-6
+        up = np.einsum("bij,bj->bi", W(th + h * thd), w + h * wdot)
+        down = np.einsum("bij,bj->bi", W(th - h * thd), w - h * wdot)
+        return (up - down) / (2 * h)
+
+    meas = {"euler": th, "omega": w}
+    inverted = euler_torque(Plant, meas, a, invert_kinematics=True)
+    np.testing.assert_allclose(euler_accel(inverted, 0.0), a, rtol=1e-6, atol=1e-6)
+    exact = euler_torque(Plant, {**meas, "disturbance_error": d_err, "disturbance_true": d_true}, a)
+    np.testing.assert_allclose(euler_accel(exact, d_true), a + d_err, rtol=1e-6, atol=1e-6)
+    plain = euler_torque(Plant, meas, a)
+    np.testing.assert_allclose(g + plain / J, a, rtol=1e-12, atol=1e-12)
+    assert not np.allclose(inverted, plain)  # the inversion did something
+
+
 def test_filter_chi3_rule_and_its_relay():
     e = np.array([-3.0, -1.2, -0.5, -1e-3, 0.0, 1e-3, 0.5, 1.2, 3.0])
     np.testing.assert_allclose(chi3_exponent(e, 0.7, 1.5), [3.0, 1.5, 0.5, 1e-3, 0.0, 1e-3, 0.5, 1.5, 3.0])
