@@ -578,18 +578,26 @@ def _rk4_step(XR, S, frozen, b0, nb, k, sixth, limit, div_step, div_col):
 
 
 @kernel
-def _stage(lanes, XR, S, CH, L, TL, AN, s, law, mode, command, u, rule, nu_at, gains, b0, nb, same_gains, M, A, lim,
-           D, n_ch, n_in, obs_kind, obs_at):
-    """One RK4 stage ``s`` of the block (its state from :func:`_stage_state`): the
-    measurement, the law's lanes, the command (when ``command``: into rows ``u`` of ``S``),
-    the actuators and the derivative into ``XR[1 + s]``."""
-    XS = XR[XR_STAGE]
+def _measure_and_law(lanes, XS, S, L, TL, AN, law, rule, nu_at, gains, b0, nb, same_gains, obs_kind, obs_at):
+    """:func:`_measure` of every member at state ``XS`` and, under the constrained law, their
+    axes into the lanes ``L`` and the law's terms into ``TL`` (:func:`_block_law`): what a
+    stage and a new sample of the held command both start with."""
     _measure(XS, S, AN, nb, obs_kind, obs_at)
     if law == CONSTRAINED:
         for m in range(nb):
             set_lanes(XS[0:3, m], S[S_X2:S_X2 + 3, m], S[S_REF:S_REF + 3, m], XS[nu_at:nu_at + 3, m], gains[b0 + m], L,
                       3 * m)
         _block_law(lanes, L, TL, gains, b0, nb, same_gains, rule)
+
+
+@kernel
+def _stage(lanes, XR, S, CH, L, TL, AN, s, law, mode, command, u, rule, nu_at, gains, b0, nb, same_gains, M, A, lim,
+           D, n_ch, n_in, obs_kind, obs_at):
+    """One RK4 stage ``s`` of the block (its state from :func:`_stage_state`): the
+    measurement, the law's lanes, the command (when ``command``: into rows ``u`` of ``S``),
+    the actuators and the derivative into ``XR[1 + s]``."""
+    XS = XR[XR_STAGE]
+    _measure_and_law(lanes, XS, S, L, TL, AN, law, rule, nu_at, gains, b0, nb, same_gains, obs_kind, obs_at)
     if command:
         _command(law, mode, XS, S, TL, gains, b0, nb, u)
     _actuators(S, u, M, A, lim, D, n_ch, n_in, CH, nb)
@@ -640,12 +648,7 @@ def quadrotor_attitude_segment(lanes, x, opts, gains, ref, Jd, M, A, lim, D, d, 
             if sampled and k % ctrl_every == 0:  # a new sample of the held command, at the step's state
                 _stage_state(XR, 0, 0.0, nb)
                 XS = XR[XR_STAGE]
-                _measure(XS, S, AN, nb, obs_kind, obs_at)
-                if law == CONSTRAINED:
-                    for m in range(nb):
-                        set_lanes(XS[0:3, m], S[S_X2:S_X2 + 3, m], S[S_REF:S_REF + 3, m], XS[nu_at:nu_at + 3, m],
-                                  gains[b0 + m], L, 3 * m)
-                    _block_law(lanes, L, TL, gains, b0, nb, same_gains, rule)
+                _measure_and_law(lanes, XS, S, L, TL, AN, law, rule, nu_at, gains, b0, nb, same_gains, obs_kind, obs_at)
                 _command(law, mode, XS, S, TL, gains, b0, nb, S_UH)
             # RK4, the block's members in lockstep. Every member takes every stage (a frozen
             # one too: its state stays, and its stage-1 signals are what its metric and
