@@ -71,7 +71,7 @@ def part_name(loop: ModuleType) -> str:
 
 def python_path_needs(loop: ModuleType) -> bool:
     """Whether the Python-stepped path of ``loop``'s compositions calls kernels built with the
-    loop's part of the kernel cache (its plant family's laws' ufuncs), so that stepping in
+    loop's part of the kernel cache (its plant family's ufuncs), so that stepping in
     Python instead of waiting for the loop's build would wait for it all the same."""
     return bool(PartGufunc.by_part.get(part_name(loop)))
 
@@ -79,7 +79,7 @@ def python_path_needs(loop: ModuleType) -> bool:
 def ready(loop: ModuleType) -> ModuleType:
     """``loop`` with its kernels loadable: built and sealed in the kernel cache the first time
     any process on this machine runs it (:func:`sim_core.kernel_cache.part_ready`), with the
-    batched ufuncs of its plant family's laws (:class:`~sim_core.math.compiled.PartGufunc`)."""
+    batched ufuncs of its plant family (:class:`~sim_core.math.compiled.PartGufunc`)."""
     if kernel_cache.part_loaded(part_name(loop)):  # every segment asks: answered first
         return loop
     from numba.core.dispatcher import Dispatcher

@@ -24,8 +24,9 @@ process that loads it dies with SIGSEGV. This module makes the cache safe:
   a lock of its own (``<key>.<part>.lock``), and sealed by its own manifest
   (``MANIFEST.<part>.json``): a cold start compiles only the kernels every run needs and the
   loop it runs, and two processes building two different loops use both cores. A part also
-  holds the batched ufuncs of its plant family's laws (:data:`PART_UFUNCS`), compiled the
-  first time either runs (:class:`sim_core.math.compiled.PartGufunc`). The core's
+  holds the batched ufuncs of its plant family (the plant's, its laws' and observers':
+  :data:`PART_UFUNCS`), compiled the first time either runs
+  (:class:`sim_core.math.compiled.PartGufunc`). The core's
   manifest leaves the parts' files out; a part's leftovers from a killed build are never
   loaded (numba reads a loop's files only after :func:`part_ready` sealed them) and are
   removed before its next build.
@@ -143,8 +144,11 @@ PARTS: tuple[str, ...] = ("rigid_spacecraft", "wheeled_spacecraft", "fault_toler
 
 
 #: the batched (Python-path) ufuncs compiled with a part instead of the core, by module and
-#: name: each serves one plant family's laws only, which its loop runs, and compiling them
-#: with the core cost every first start about 20 s (:func:`sim_core.math.compiled.part_gufunc`)
+#: name: each serves one plant family only (its plant, laws, observers and filters), whose loop
+#: the part is, and compiling them with the core cost every first start about 20 s (the
+#: relative-pose, formation and fault-tolerant families' laws), then 14 s more (the
+#: quadrotor's plant, torque mapping, filter, observer and laws)
+#: (:func:`sim_core.math.compiled.part_gufunc`)
 PART_UFUNCS: dict[tuple[str, str], str] = {
     **{("adt_standin", "_adt"): "relative_pose", ("dual_quaternion_fault_tolerant", "_dff"): "relative_pose",
        ("pose_pd", "_pose_pd"): "relative_pose", ("relative_pose", "_relative_pose_derivative"): "relative_pose",
@@ -152,7 +156,13 @@ PART_UFUNCS: dict[tuple[str, str], str] = {
     **{("distributed_sync", "_distributed_sync"): "spacecraft_formation",
        ("consensus_pd", "_consensus_pd"): "spacecraft_formation",
        ("tayebi_standin", "_abdessameud_tayebi"): "spacecraft_formation"},
-    ("constrained_backstepping", "_constrained_backstepping"): "quadrotor_attitude",
+    **{(m, f): "quadrotor_attitude" for m, fs in (
+        ("constrained_backstepping", ("_constrained_backstepping",)),
+        ("quadrotor_pd", ("quadrotor_pd",)), ("quadrotor_backstepping", ("quadrotor_backstepping_accel",)),
+        ("_euler_torque", ("_euler_torque",)), ("fast_finite_time_filter", ("_filter_rate", "_chi3")),
+        ("finite_time_disturbance", ("_rho", "_filtered_rates", "_filtered_estimate")),
+        ("quadrotor_attitude", ("_euler_rate_matrix", "_euler_rate_matrix_inverse", "_euler_rate_matrix_dot",
+                                "mat3vec", "_gyroscopic", "_quadrotor_derivative"))) for f in fs},
     **{("adaptive_integral_sliding_mode", "_aismc_command"): "fault_tolerant_spacecraft",
        ("adaptive_integral_sliding_mode", "_aismc_rates"): "fault_tolerant_spacecraft",
        ("quaternion_pid", "_quaternion_pid"): "fault_tolerant_spacecraft",

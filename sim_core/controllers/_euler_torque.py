@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.plants.quadrotor_attitude import (
     N_TRIG,
     euler_rate_matrix_dot_entries,
@@ -54,7 +54,7 @@ def euler_torque_of(mode, w, J, a, trig, x2, d_hat, d_err, d_true):
     return J[0] * (acc[0] - g[0]), J[1] * (acc[1] - g[1]), J[2] * (acc[2] - g[2])
 
 
-@gufunc("(),(n),(n),(n),(n),(n),(n),(n),(n)->(n)")
+@part_gufunc("(),(n),(n),(n),(n),(n),(n),(n),(n)->(n)")
 def _euler_torque(mode, omega, Jd, accel, theta, x2, d_hat, d_err, d_true, out):
     trig = np.empty(N_TRIG)
     euler_trig_into(theta, trig)

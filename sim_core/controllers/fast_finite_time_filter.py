@@ -24,7 +24,7 @@ from typing import Literal
 
 import numpy as np
 
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.math.functions import BY_EITHER, BY_EXP, sig_of_log
 from sim_core.math.lane_elementary import lane_log
 
@@ -65,12 +65,12 @@ def filter_rate_scalar(e_f, chi1, chi2, tau, rule):
     return filter_rate_of_log(e_f, a, lane_log(a), chi1, chi2, tau, rule, BY_EITHER)
 
 
-@gufunc("(),(),(),()->()")
+@part_gufunc("(),(),(),()->()")
 def _chi3(e_f, chi1, chi2, rule, out):
     out[0] = chi3_scalar(e_f, chi1, chi2, int(rule))
 
 
-@gufunc("(),(),(),(),()->()")
+@part_gufunc("(),(),(),(),()->()")
 def _filter_rate(e_f, chi1, chi2, tau, rule, out):
     out[0] = filter_rate_scalar(e_f, chi1, chi2, tau, int(rule))
 

@@ -18,7 +18,7 @@ from pydantic import Field
 
 from sim_core.controllers._base import Controller
 from sim_core.controllers._euler_torque import euler_torque
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.plants.quadrotor_attitude import measured_euler_rate
 from sim_core.registry import ComponentParams, register
 from sim_core.types import PosFloat
@@ -33,7 +33,7 @@ def quadrotor_backstepping_into(euler, x2, euler_ref, k1, k2, out):
         out[i] = -k1 * x2[i] - e1 - k2 * e2
 
 
-@gufunc("(n),(n),(n),(),()->(n)")
+@part_gufunc("(n),(n),(n),(),()->(n)")
 def quadrotor_backstepping_accel(euler, x2, euler_ref, k1, k2, out):
     quadrotor_backstepping_into(euler, x2, euler_ref, k1, k2, out)
 

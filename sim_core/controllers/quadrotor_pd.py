@@ -11,7 +11,7 @@ from typing import Literal
 from pydantic import Field
 
 from sim_core.controllers._base import Controller
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.registry import ComponentParams, register
 from sim_core.types import NonNegFloat
 
@@ -23,7 +23,7 @@ def quadrotor_pd_into(euler, omega, euler_ref, Jd, kp, kd, out):
         out[i] = Jd[i] * (-kp * (euler[i] - euler_ref[i]) - kd * omega[i])
 
 
-@gufunc("(n),(n),(n),(n),(),()->(n)")
+@part_gufunc("(n),(n),(n),(n),(),()->(n)")
 def quadrotor_pd(euler, omega, euler_ref, Jd, kp, kd, out):
     quadrotor_pd_into(euler, omega, euler_ref, Jd, kp, kd, out)
 

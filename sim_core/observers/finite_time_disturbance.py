@@ -34,7 +34,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.math.functions import sig_mirror, sig_pair
 from sim_core.observers._base import Observer
 from sim_core.plants.quadrotor_attitude import gyroscopic, measured_euler_rate, per_member
@@ -93,17 +93,17 @@ def filtered_rates_scalar(x1, x2, xa, xa_dot, eta_hat1, eta_hat2, z, torque, J, 
     return xa_ddot, eta2_dot + rho_scalar(eta1 - eta_hat1, eta2 - eta_hat2, a1, a2, a2p, lam, lam_p, lam_pp), eta2_dot
 
 
-@gufunc("(),(),(),(),(),(),(),()->()")
+@part_gufunc("(),(),(),(),(),(),(),()->()")
 def _rho(e1, e2, a1, a2, a2p, lam, lam_p, lam_pp, out):
     out[0] = rho_scalar(e1, e2, a1, a2, a2p, lam, lam_p, lam_pp)
 
 
-@gufunc("(),(),(),(),(),(),()->()")
+@part_gufunc("(),(),(),(),(),(),()->()")
 def _filtered_estimate(x2, xa_dot, z, eta_hat2, g, gamma1, Tf, out):
     out[0] = filtered_estimate_scalar(x2, xa_dot, z, eta_hat2, g, gamma1, Tf)
 
 
-@gufunc("(),(),(),(),(),(),(),(),(),(),(),(),(),(),(),(),()->(),(),()")
+@part_gufunc("(),(),(),(),(),(),(),(),(),(),(),(),(),(),(),(),()->(),(),()")
 def _filtered_rates(x1, x2, xa, xa_dot, eta_hat1, eta_hat2, z, torque, J, gamma1, Tf, a1, a2, a2p, lam, lam_p,
                     lam_pp, xa_ddot, eta_hat2_dot, z_dot):
     xa_ddot[0], eta_hat2_dot[0], z_dot[0] = filtered_rates_scalar(

@@ -21,7 +21,7 @@ import numpy as np
 from pydantic import Field
 
 from sim_core.math import quat_from_euler321
-from sim_core.math.compiled import gufunc, kernel
+from sim_core.math.compiled import kernel, part_gufunc
 from sim_core.math.functions import matvec
 from sim_core.math.lane_elementary import sin_cos
 from sim_core.plants._base import Plant
@@ -184,39 +184,39 @@ def quadrotor_derivative_into(W, omega, torque, Jd, d, dtheta, domega):
         domega[i] = body_acceleration(domega[i], torque[i], Jd[i], d[i])
 
 
-@gufunc("(n)->(n,n)")
+@part_gufunc("(n)->(n,n)")
 def _euler_rate_matrix(theta, W):
     trig = np.empty(N_TRIG)
     euler_trig_into(theta, trig)
     euler_rate_matrix_of(trig, W)
 
 
-@gufunc("(n)->(n,n)")
+@part_gufunc("(n)->(n,n)")
 def _euler_rate_matrix_inverse(theta, W_inv):
     trig = np.empty(N_TRIG)
     euler_trig_into(theta, trig)
     euler_rate_matrix_inverse_of(trig, W_inv)
 
 
-@gufunc("(n),(n)->(n,n)")
+@part_gufunc("(n),(n)->(n,n)")
 def _euler_rate_matrix_dot(theta, theta_dot, Wd):
     trig = np.empty(N_TRIG)
     euler_trig_into(theta, trig)
     euler_rate_matrix_dot_of(trig, theta_dot, Wd)
 
 
-@gufunc("(n,n),(n)->(n)")
+@part_gufunc("(n,n),(n)->(n)")
 def mat3vec(M, v, out):
     """``M v`` over the last axes for 3×3 matrices (:func:`mat3vec_into`)."""
     mat3vec_into(M, v, out)
 
 
-@gufunc("(n),(n)->(n)")
+@part_gufunc("(n),(n)->(n)")
 def _gyroscopic(omega, Jd, out):
     gyroscopic_into(omega, Jd, out)
 
 
-@gufunc("(n,n),(n),(n),(n),(n)->(n),(n)")
+@part_gufunc("(n,n),(n),(n),(n),(n)->(n),(n)")
 def _quadrotor_derivative(W, omega, torque, Jd, d, dtheta, domega):
     quadrotor_derivative_into(W, omega, torque, Jd, d, dtheta, domega)
 
