@@ -80,6 +80,7 @@ from sim_core.loops import Segment
 from sim_core.loops.loop_metrics import excursion_inputs, in_loop, sample_row, stream_inputs
 from sim_core.loops.divergence import first_out_of_range
 from sim_core.loops.member_split import run_split
+from sim_core.loops.rk4_steps import rk4_sum
 from sim_core.streaming_metrics import N_ACC, N_EXC, N_PAR, MetricStream
 
 if TYPE_CHECKING:
@@ -558,7 +559,7 @@ def _rk4_step(XR, S, frozen, b0, nb, k, sixth, limit, div_step, div_col):
     the others take it."""
     for i in range(XR.shape[1]):
         for m in range(nb):
-            XR[XR_NEW, i, m] = XR[XR_X, i, m] + sixth * (XR[1, i, m] + 2.0 * (XR[2, i, m] + XR[3, i, m]) + XR[4, i, m])
+            XR[XR_NEW, i, m] = rk4_sum(XR[XR_X, i, m], XR[1, i, m], XR[2, i, m], XR[3, i, m], XR[4, i, m], sixth)
     for m in range(nb):
         b = b0 + m
         S[S_OK, m] = 0.0

@@ -41,6 +41,7 @@ from sim_core.loops import Segment
 from sim_core.loops.divergence import first_out_of_range
 from sim_core.loops.loop_metrics import attitude_row_into, in_loop, reduce_row, stream_inputs
 from sim_core.loops.member_split import run_split
+from sim_core.loops.rk4_steps import rk4_sum
 from sim_core.streaming_metrics import N_ACC, N_PAR, MetricStream, metric_sample
 
 if TYPE_CHECKING:
@@ -289,7 +290,7 @@ def rigid_spacecraft_segment(x, n, k0, ctrl_every, law, gains, q_ref, w_ref, A, 
                 _command(law, q_s, w_s, qr, wr, g, u, work)
             _derivative(q_s, w_s, u_stage, A, lim, D, n_ch, Jb, Jib, ch, tau, zero3, k4q, k4w)
             for i in range(NX):
-                xn[i] = xb[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
+                xn[i] = rk4_sum(xb[i], k1[i], k2[i], k3[i], k4[i], sixth)
             quat_normalize_into(q_n, q_n)
             bad = first_out_of_range(xn, NX, limit)
             if bad >= 0:

@@ -4,8 +4,9 @@ quaternions, the divergence check). Inlined kernels, shared by the loops of the 
 states (:mod:`~sim_core.loops.fault_tolerant_spacecraft`, :mod:`~sim_core.loops.spacecraft_formation`,
 :mod:`~sim_core.loops.relative_pose`), so that those loops differ only in their derivative.
 
-The first loops (rigid, wheeled, quadrotor) keep these lines written out: on their hot paths
-the shared kernels cost 19-27 % (``bench/README.md``)."""
+The first loops (rigid, wheeled, quadrotor) keep the array kernels' lines written out: on
+their hot paths the shared array kernels cost 19-27 % (``bench/README.md``). They share the
+RK4 sum itself (:func:`rk4_sum`, one entry's arithmetic, which inlines to the same code)."""
 
 from __future__ import annotations
 
@@ -38,6 +39,14 @@ def stage_state_into(xs, xb, ks, s, h) -> float:
 
 
 @kernel
+def rk4_sum(x, k1, k2, k3, k4, sixth):
+    """One entry of the classical RK4 step, ``x + h/6 (k1 + 2 (k2 + k3) + k4)`` (``sixth``:
+    h/6), in the order and grouping of :mod:`sim_core.integrators.rk4`, so that the compiled
+    loops and the Python-stepped one round alike."""
+    return x + sixth * (k1 + 2.0 * (k2 + k3) + k4)
+
+
+@kernel
 def step_end(xb, xn, ks, h, q_at, limit) -> int:
     """The RK4 sum into ``xn``, the quaternions starting at the offsets ``q_at`` made unit,
     and the divergence check: the first entry out of range (the member freezes and ``xb``
@@ -45,7 +54,7 @@ def step_end(xb, xn, ks, h, q_at, limit) -> int:
     n = xb.shape[0]
     sixth = h / 6.0
     for i in range(n):
-        xn[i] = xb[i] + sixth * (ks[0, i] + 2.0 * (ks[1, i] + ks[2, i]) + ks[3, i])
+        xn[i] = rk4_sum(xb[i], ks[0, i], ks[1, i], ks[2, i], ks[3, i], sixth)
     for a in range(q_at.shape[0]):
         qa = xn[q_at[a]:q_at[a] + 4]
         quat_normalize_into(qa, qa)

@@ -54,6 +54,7 @@ from sim_core.loops import Segment
 from sim_core.loops.divergence import first_out_of_range
 from sim_core.loops.loop_metrics import attitude_row_into, in_loop, reduce_row, stream_inputs
 from sim_core.loops.member_split import run_split
+from sim_core.loops.rk4_steps import rk4_sum
 from sim_core.loops.switch_state_inputs import per_switch_state
 from sim_core.sensors.attitude_noise import attitude_noise_into
 from sim_core.streaming_metrics import N_ACC, N_PAR, MetricStream, metric_sample, path_sample
@@ -506,7 +507,7 @@ def wheeled_spacecraft_segment(x, n, k0, ctrl_every, law, law_h, gains, q_ref, w
             if frozen[b]:
                 continue
             for i in range(NX):
-                xn[i] = xb[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
+                xn[i] = rk4_sum(xb[i], k1[i], k2[i], k3[i], k4[i], sixth)
             quat_normalize_into(qn, qn)
             if obs == 1:
                 quat_normalize_into(qhn, qhn)
