@@ -604,8 +604,14 @@ def session_main(doc: dict, seed: int | None, key: str, conn) -> None:
     except Exception as e:
         conn.send({"type": "error", "error": f"{type(e).__name__}: {e}", "trace": traceback.format_exc(limit=4)})
         return
+    except KeyboardInterrupt:  # see below
+        return
     try:
         session.serve_forever()
+    except KeyboardInterrupt:
+        # a terminal's Ctrl-C reaches every process of the lab at once: the server stops and
+        # says so; a session just ends (a traceback of where it was waiting would tell nothing)
+        pass
     finally:
         for s in session.servers:
             try:
