@@ -604,7 +604,7 @@ def session_main(doc: dict, seed: int | None, key: str, conn) -> None:
     except Exception as e:
         conn.send({"type": "error", "error": f"{type(e).__name__}: {e}", "trace": traceback.format_exc(limit=4)})
         return
-    except KeyboardInterrupt:  # see below
+    except KeyboardInterrupt:  # a terminal's Ctrl-C while it starts (as below)
         return
     try:
         session.serve_forever()

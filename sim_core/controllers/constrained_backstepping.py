@@ -51,6 +51,8 @@ from sim_core.types import PosFloat, Vector3
 
 #: the law's terms, in the order :func:`constrained_backstepping_into` writes them
 TERMS = ("e1", "nu1", "mu1", "eps2", "mu2", "sigma2", "target", "e_f", "nu_hat_dot", "e2", "accel")
+#: each term's row in a terms array
+T_E1, T_NU1, T_MU1, T_EPS2, T_MU2, T_SIGMA2, T_TARGET, T_E_F, T_NU_HAT_DOT, T_E2, T_ACCEL = range(len(TERMS))
 #: the rows of a terms array: the terms, then the lanes' own scratch, ln|e1|, ln|e2| and
 #: ln|e_f|, which one pass over the lanes writes and the next reads
 LN_E1, LN_E2, LN_EF = len(TERMS), len(TERMS) + 1, len(TERMS) + 2
@@ -86,29 +88,29 @@ def _lanes(j0, j1, L, chi1, chi2, k11, k12, k21, k22, tau, rate_cap, rule, T, ho
         c1, c2 = L[C1, j], L[C2, j]
         eps1, mu1, _ = constraint_scalar(L[X1, j], c1)
         eps2, mu2, sigma2 = constraint_scalar(L[X2, j], c2)
-        T[0, j], T[2, j] = eps1 - constraint_scalar(L[XD, j], c1)[0], mu1
-        T[3, j], T[4, j], T[5, j], T[9, j] = eps2, mu2, sigma2, eps2 - L[NU, j]
+        T[T_E1, j], T[T_MU1, j] = eps1 - constraint_scalar(L[XD, j], c1)[0], mu1
+        T[T_EPS2, j], T[T_MU2, j], T[T_SIGMA2, j], T[T_E2, j] = eps2, mu2, sigma2, eps2 - L[NU, j]
     for j in range(j0, j1):
-        T[LN_E1, j], T[LN_E2, j] = lane_log(abs(T[0, j])), lane_log(abs(T[9, j]))
+        T[LN_E1, j], T[LN_E2, j] = lane_log(abs(T[T_E1, j])), lane_log(abs(T[T_E2, j]))
     for j in range(j0, j1):  # the virtual control (21), the filter's target and error
-        e1 = T[0, j]
+        e1 = T[T_E1, j]
         a, ln = abs(e1), T[LN_E1, j]
-        nu1 = -(k11 * sig_of_log(e1, a, ln, chi1, BY_EXP) + k12 * sig_of_log(e1, a, ln, chi2, how2)) / T[2, j]
+        nu1 = -(k11 * sig_of_log(e1, a, ln, chi1, BY_EXP) + k12 * sig_of_log(e1, a, ln, chi2, how2)) / T[T_MU1, j]
         cap = rate_cap * L[C2, j]
         nu1 = clip_scalar(nu1, cap) if cap > 0 else nu1
-        target = nu1 / T[5, j]
-        T[1, j], T[6, j], T[7, j] = nu1, target, L[NU, j] - target
+        target = nu1 / T[T_SIGMA2, j]
+        T[T_NU1, j], T[T_TARGET, j], T[T_E_F, j] = nu1, target, L[NU, j] - target
     for j in range(j0, j1):
-        T[LN_EF, j] = lane_log(abs(T[7, j]))
+        T[LN_EF, j] = lane_log(abs(T[T_E_F, j]))
     for j in range(j0, j1):  # the filter (23)
-        e_f = T[7, j]
-        T[8, j] = filter_rate_of_log(e_f, abs(e_f), T[LN_EF, j], chi1, chi2, tau, rule, how2)
+        e_f = T[T_E_F, j]
+        T[T_NU_HAT_DOT, j] = filter_rate_of_log(e_f, abs(e_f), T[LN_EF, j], chi1, chi2, tau, rule, how2)
     for j in range(j0, j1):  # the law (25), a = A/μ2
-        e2 = T[9, j]
+        e2 = T[T_E2, j]
         a, ln = abs(e2), T[LN_E2, j]
-        A = (T[8, j] - T[2, j] * T[5, j] * T[0, j] - k21 * sig_of_log(e2, a, ln, chi1, BY_EXP)
+        A = (T[T_NU_HAT_DOT, j] - T[T_MU1, j] * T[T_SIGMA2, j] * T[T_E1, j] - k21 * sig_of_log(e2, a, ln, chi1, BY_EXP)
              - k22 * sig_of_log(e2, a, ln, chi2, how2))
-        T[10, j] = A / T[4, j]
+        T[T_ACCEL, j] = A / T[T_MU2, j]
 
 
 @kernel

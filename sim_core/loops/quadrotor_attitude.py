@@ -57,6 +57,10 @@ from sim_core.controllers.constrained_backstepping import (
     LANE_GROUP,
     N_LANE_ROWS,
     N_TERM_ROWS,
+    T_ACCEL,
+    T_E_F,
+    T_NU1,
+    T_NU_HAT_DOT,
     constrained_backstepping_lanes,
     set_lanes,
 )
@@ -446,14 +450,15 @@ def _command(law, mode, XS, S, TL, gains, b0, nb, to):
     if law == BACKSTEPPING:
         for m in range(nb):
             quadrotor_backstepping_into(XS[0:3, m], S[S_X2:S_X2 + 3, m], S[S_REF:S_REF + 3, m], gains[b0 + m, 0],
-                                        gains[b0 + m, 1], TL[10, 3 * m:3 * m + 3])
+                                        gains[b0 + m, 1], TL[T_ACCEL, 3 * m:3 * m + 3])
     for m in range(nb):
         t = (S[S_TRIG, m], S[S_TRIG + 1, m], S[S_TRIG + 2, m], S[S_TRIG + 3, m], S[S_TRIG + 4, m], S[S_TRIG + 5, m],
              S[S_TRIG + 6, m], S[S_TRIG + 7, m])
         est = (S[S_EST, m], S[S_EST + 1, m], S[S_EST + 2, m])
         S[to, m], S[to + 1, m], S[to + 2, m] = euler_torque_of(
             mode, (XS[3, m], XS[4, m], XS[5, m]), (S[S_JD, m], S[S_JD + 1, m], S[S_JD + 2, m]),
-            (TL[10, 3 * m], TL[10, 3 * m + 1], TL[10, 3 * m + 2]), t, (S[S_X2, m], S[S_X2 + 1, m], S[S_X2 + 2, m]),
+            (TL[T_ACCEL, 3 * m], TL[T_ACCEL, 3 * m + 1], TL[T_ACCEL, 3 * m + 2]), t,
+            (S[S_X2, m], S[S_X2 + 1, m], S[S_X2 + 2, m]),
             est, est, (S[S_D, m], S[S_D + 1, m], S[S_D + 2, m]))
 
 
@@ -528,7 +533,7 @@ def _derivative(XS, S, TL, K, law, nu_at, obs_kind, obs_at, nb):
     if law == CONSTRAINED:
         for i in range(3):
             for m in range(nb):
-                K[nu_at + i, m] = TL[8, 3 * m + i]
+                K[nu_at + i, m] = TL[T_NU_HAT_DOT, 3 * m + i]
 
 
 @kernel
@@ -544,8 +549,8 @@ def _signal_row(XS, S, TL, CH, m, u, n_ch, n_in, row):
         row[9 + i] = XS[i, m] - S[S_REF + i, m]
         row[12 + i] = S[S_TAU + i, m]
         row[15 + i] = S[u + i, m]
-        row[18 + i] = TL[7, 3 * m + i]
-        row[21 + i] = TL[1, 3 * m + i]
+        row[18 + i] = TL[T_E_F, 3 * m + i]
+        row[21 + i] = TL[T_NU1, 3 * m + i]
     for i in range(n_ch):
         row[ROW_HEAD + i] = CH[0, i, m]
     for i in range(n_in):
